@@ -1,0 +1,197 @@
+"""Batched dynamics core: state container, pure ``step`` and geometric outputs.
+
+    state = initial_state(params, speed=15.0)
+    state = step(state, inputs, params, dt=0.05, substeps=10)   # pure: returns a new State
+
+Every array has the environment index first. ``step`` runs all environments in one call of a
+compiled kernel (numba); there is no Python loop over environments.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from .params import (A_HT, A_R, A_X, C_XF, C_XR, G, Params, U_XF, U_XR, build_params)
+from . import yawroll
+from .yawroll import NT, T_ALPHA, T_FX, T_FY, T_FZQS, T_SLIP
+
+MODELS = ("yaw-roll",)
+DEFAULT_DT = 0.05
+DEFAULT_SUBSTEPS = 10
+
+
+class NonFiniteStateError(FloatingPointError):
+    """The state became NaN or infinite; names the environment, the time and the quantity."""
+
+    def __init__(self, env: int, time: float, quantity: str, partial=None):
+        self.env, self.time, self.quantity = env, time, quantity
+        super().__init__(f"non-finite state in environment {env} at t = {time:.3f} s: {quantity}")
+
+
+@dataclass
+class State:
+    t: np.ndarray  # (N,) s
+    pos: np.ndarray  # (N, 2) tractor CG in the world frame, m
+    yaw: np.ndarray  # (N, U) rad
+    roll: np.ndarray  # (N, U) rad, sprung-mass roll, positive right side down
+    vel: np.ndarray  # (N, U, 4) body-frame u, v (m/s), yaw rate r, roll rate p (rad/s)
+    omega: np.ndarray  # (N, A, 2) wheel spin, rad/s (left, right)
+    steer: np.ndarray  # (N, A) mean road-wheel steer angle of each axle, rad
+    fz: np.ndarray  # (N, A, 2) normal load per wheel side, N
+    tyre: np.ndarray  # (N, A, 2, NT) last substep: Fx, Fy (wheel frame), slip, alpha, quasi-static Fz
+    hitch: np.ndarray  # (N, C, 2) coupling force on the trailing unit, its frame, N
+    acc: np.ndarray  # (N, U, 2) CG acceleration (a_x, a_y) in the body frame, m/s^2
+
+    def copy(self) -> "State":
+        return State(*(getattr(self, f.name).copy() for f in fields(self)))
+
+    @property
+    def n_envs(self) -> int:
+        return self.t.shape[0]
+
+    def select(self, idx) -> "State":
+        return State(*(getattr(self, f.name)[idx].copy() for f in fields(self)))
+
+    def assign(self, i, other: "State", j=0) -> None:
+        for f in fields(self):
+            getattr(self, f.name)[i] = getattr(other, f.name)[j]
+
+
+@dataclass
+class Inputs:
+    steer: np.ndarray  # (N, A) commanded road-wheel angle per axle, rad (non-steerable axles ignored)
+    drive: np.ndarray  # (N,) total drive torque at the driven wheels, N m
+    brake: np.ndarray  # (N, A, 2) brake torque per wheel side, N m (clipped to each brake's capacity)
+
+    @staticmethod
+    def zeros(params: Params) -> "Inputs":
+        N, A = params.n_envs, params.n_axles
+        return Inputs(np.zeros((N, A)), np.zeros(N), np.zeros((N, A, 2)))
+
+    def copy(self) -> "Inputs":
+        return Inputs(self.steer.copy(), self.drive.copy(), self.brake.copy())
+
+
+def static_loads(params: Params) -> np.ndarray:
+    """Static normal load per wheel side (N, A, 2): each unit's weight and the loads it carries,
+    spread over its axle groups (equal sharing within a group) and its front coupling."""
+    N, U, A, C = params.n_envs, params.n_units, params.n_axles, params.n_couplings
+    out = np.zeros((N, A, 2))
+    for n in range(N):  # set-up only, not in the step
+        yawroll._fz_quasistatic(np.zeros(U), np.zeros(U), np.zeros((max(C, 1), 2)), np.zeros(U), np.zeros(A),
+                                params.unit[n], params.axle[n], params.coup[n], params.usup[n],
+                                params.misc[n], params.axle_unit, params.front_coupling_vert, U, A, C,
+                                out[n], np.zeros(U))
+    return out
+
+
+def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
+    """All units in line, heading ``yaw``, tractor CG at (x, y), rolling at ``speed`` (m/s)."""
+    N, U, A, C = params.n_envs, params.n_units, params.n_axles, params.n_couplings
+    speed = np.broadcast_to(np.asarray(speed, dtype=float), (N,)).copy()
+    yaw0 = np.broadcast_to(np.asarray(yaw, dtype=float), (N,)).copy()
+    st = State(
+        t=np.zeros(N), pos=np.stack([np.broadcast_to(x, (N,)), np.broadcast_to(y, (N,))], axis=1).astype(float),
+        yaw=np.repeat(yaw0[:, None], U, axis=1), roll=np.zeros((N, U)), vel=np.zeros((N, U, 4)),
+        omega=np.zeros((N, A, 2)), steer=np.zeros((N, A)), fz=static_loads(params),
+        tyre=np.zeros((N, A, 2, NT)), hitch=np.zeros((N, max(C, 0), 2)), acc=np.zeros((N, U, 2)))
+    st.vel[:, :, 0] = speed[:, None]
+    st.omega[:] = (speed[:, None] / params.axle[:, :, A_R])[:, :, None]
+    st.tyre[..., T_FZQS] = st.fz
+    return st
+
+
+def check_inputs(inputs: Inputs, params: Params) -> None:
+    N, A = params.n_envs, params.n_axles
+    for name, arr, shape in (("steer", inputs.steer, (N, A)), ("drive", inputs.drive, (N,)),
+                             ("brake", inputs.brake, (N, A, 2))):
+        if np.shape(arr) != shape:
+            raise ValueError(f"inputs.{name} has shape {np.shape(arr)}, expected {shape}")
+        ok = np.isfinite(arr)
+        if not ok.all():
+            idx = np.argwhere(~ok)[0]
+            raise ValueError(f"inputs.{name} is not finite in environment {idx[0]} (index {tuple(idx[1:])})")
+
+
+def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
+         substeps: int = DEFAULT_SUBSTEPS) -> State:
+    """Advance all environments by ``dt`` (pure: the input state is not modified).
+
+    Raises :class:`NonFiniteStateError` naming the first environment whose state is not finite."""
+    check_inputs(inputs, params)
+    s = state.copy()
+    yawroll.step_kernel(s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.t,
+                        np.ascontiguousarray(inputs.steer, dtype=float), np.ascontiguousarray(inputs.drive, dtype=float),
+                        np.ascontiguousarray(inputs.brake, dtype=float),
+                        params.unit, params.axle, params.coup, params.mu, params.misc, params.uminv, params.usup,
+                        params.axle_unit, params.front_coupling_vert, params.tyre_model, float(dt), int(substeps))
+    check_finite(s, state)
+    return s
+
+
+_QUANTITIES = {"pos": "tractor position", "yaw": "yaw angle", "roll": "roll angle", "vel": "unit velocity",
+               "omega": "wheel speed", "fz": "normal load", "tyre": "tyre force", "hitch": "coupling force"}
+
+
+def check_finite(s: State, before: State | None = None) -> None:
+    for name, label in _QUANTITIES.items():
+        arr = getattr(s, name)
+        bad = ~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
+        if bad.any():
+            n = int(np.argmax(bad))
+            t = float(before.t[n]) if before is not None else float(s.t[n])
+            raise NonFiniteStateError(n, t, label)
+
+
+# ---------------------------------------------------------------------------------------------
+# Geometry (outputs)
+# ---------------------------------------------------------------------------------------------
+def _rot(yaw):
+    return np.cos(yaw), np.sin(yaw)
+
+
+def unit_positions(state: State, params: Params) -> np.ndarray:
+    """CG of every unit in the world frame, (N, U, 2), from the tractor's and the chain geometry."""
+    N, U = state.yaw.shape
+    out = np.empty((N, U, 2))
+    out[:, 0] = state.pos
+    for j in range(U - 1):
+        c, s = _rot(state.yaw[:, j])
+        xf = params.coup[:, j, C_XF]
+        hx = out[:, j, 0] + c * xf
+        hy = out[:, j, 1] + s * xf
+        c2, s2 = _rot(state.yaw[:, j + 1])
+        xr = params.coup[:, j, C_XR]
+        out[:, j + 1, 0] = hx - c2 * xr
+        out[:, j + 1, 1] = hy - s2 * xr
+    return out
+
+
+def body_point(state: State, cg: np.ndarray, unit: int, x_local, y_local=0.0) -> np.ndarray:
+    c, s = _rot(state.yaw[:, unit])
+    return np.stack([cg[:, unit, 0] + c * x_local - s * y_local, cg[:, unit, 1] + s * x_local + c * y_local], axis=-1)
+
+
+def geometry(state: State, params: Params) -> dict:
+    """World positions (N, ..., 2) of CGs, front/rear ends, hitch points and axle centres."""
+    cg = unit_positions(state, params)
+    U, C, A = params.n_units, params.n_couplings, params.n_axles
+    front = np.stack([body_point(state, cg, i, params.unit[:, i, U_XF]) for i in range(U)], axis=1)
+    rear = np.stack([body_point(state, cg, i, params.unit[:, i, U_XR]) for i in range(U)], axis=1)
+    hitch = (np.stack([body_point(state, cg, j, params.coup[:, j, C_XF]) for j in range(C)], axis=1)
+             if C else np.zeros((state.n_envs, 0, 2)))
+    axles = np.stack([body_point(state, cg, params.axle_unit[a], params.axle[:, a, A_X]) for a in range(A)], axis=1)
+    return {"cg": cg, "front": front, "rear": rear, "hitch": hitch, "axle": axles}
+
+
+def articulation(state: State) -> np.ndarray:
+    """Articulation angle of each coupling, yaw of the leading unit minus the trailing, wrapped (N, C)."""
+    d = state.yaw[:, :-1] - state.yaw[:, 1:]
+    return (d + np.pi) % (2 * np.pi) - np.pi
+
+
+__all__ = ["State", "Inputs", "Params", "build_params", "initial_state", "step", "static_loads", "geometry",
+           "articulation", "unit_positions", "NonFiniteStateError", "DEFAULT_DT", "DEFAULT_SUBSTEPS", "MODELS",
+           "T_FX", "T_FY", "T_SLIP", "T_ALPHA", "T_FZQS", "G"]

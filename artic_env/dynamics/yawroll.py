@@ -1,0 +1,522 @@
+r"""Multi-unit yaw-roll model (seed 001, Miao and Zong), for any chain of units, batched.
+
+Degrees of freedom
+------------------
+Each unit i has body-frame velocities (u_i, v_i, r_i) at its CG and the roll angle phi_i of its sprung
+mass about the roll axis (seed 001 section 3); every wheel has its spin omega (eq 17). The tractor's CG
+position (X_0, Y_0) and every unit's yaw psi_i and roll phi_i are integrated; the trailing units'
+positions follow from the coupling geometry, so there is no position drift.
+
+Equations of motion of unit i (body frame, x forward, y left, roll positive right side down)
+-------------------------------------------------------------------------------------------------
+    m (u' - v r)                              = sum F_x + F_x,c + m g_x
+    m (v' + u r) - m_s h_s phi''              = sum F_y + F_y,c + m g_y
+    I_zz r' - I_xz phi''                      = sum (x F_y - y F_x) + x_c F_y,c
+    I_xx phi'' - m_s h_s (v' + u r) - I_xz r' = m_s h_s (g_z sin phi - g_y cos phi) - K phi - C phi'
+                                                + K_c (phi_other - phi) - (z_c - h_rc) F_y,c
+
+with I_xx the sprung-mass roll inertia about the roll axis (I_xx,s + m_s h_s^2), h_s the height of the
+sprung CG above the roll axis, K the sum of the axles' roll stiffnesses and K_c the roll stiffness of
+a fifth wheel (a drawbar couples no roll). This is the symmetric (Lagrangian) form of seed 001 eqs
+(1)-(4); the printed roll equation multiplies h_s by the whole unit's mass, which double-counts the
+unsprung mass. The last roll term is the seed's hitch-force roll moment (+ F_y,hitch h_hitch).
+
+Couplings (seed 001 section 3.4)
+--------------------------------
+Coupling j joins unit j (point x_f on it) to unit j + 1 (point x_r), articulation Gamma_j = psi_j - psi_{j+1}.
+The coupling points share their velocity, written in unit j+1's frame
+    R(Gamma) [u_j, v_j + r_j x_f]^T = [u_{j+1}, v_{j+1} + r_{j+1} x_r]^T,
+which is eqs (15)-(16); the force lambda_j on unit j+1 acts as -R(Gamma)^T lambda_j on unit j
+(eqs 13-14). The time derivative of the velocity condition and the eight equations per unit form one
+linear system, solved each evaluation by eliminating the unit accelerations (block-diagonal mass
+matrices) and solving the 2C x 2C system for the coupling forces: one formulation for every chain.
+
+Wheels, tyres and loads
+-----------------------
+Wheel spin I_w omega' = T_drive - T_brake sign(omega) - R F_x. The brake is Coulomb friction: a wheel
+whose net torque cannot overcome its brake stays locked at omega = 0 (no chatter). Tyre forces come
+from :mod:`artic_env.tyres`. Normal loads: static loads for any axle layout (each axle group shares
+equally, seed 001 eqs 18-21 generalised by a compliance solution per unit: F_e = alpha + beta x_e
+over the supports), plus longitudinal load transfer from the pitch balance of each unit and lateral
+load transfer per axle Delta F_z = (K_phi phi + F_y h_rc)/T (eq 22). The loads follow these
+quasi-static values with a first-order lag tau_fz (tyre and suspension vertical response), which
+breaks the algebraic loop between loads and tyre forces.
+
+Integration
+-----------
+Fixed step with substeps. Each substep: steering moves towards its command within its rate limit;
+wheel speeds advance implicitly (tyre force linearised in omega, brake lock handled exactly); the
+body velocities advance by explicit Euler with the forces at the new wheel speeds, the poses by the
+new velocities (semi-implicit Euler), then the trailing units' velocities are projected back onto
+the coupling constraints; the loads relax towards their quasi-static values.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..tyres import tyre_force, wheel_slips
+from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_SMAX, A_SRATE,
+                     A_TBMAX, A_X, A_XS, C_KROLL, C_VERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE,
+                     M_MAXDRIVE, M_TAUFZ, M_VLOW, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
+
+# tyre diagnostics stored per wheel
+T_FX, T_FY, T_SLIP, T_ALPHA, T_FZQS = range(5)
+NT = 5
+
+
+@njit(cache=True)
+def _wheel_steer(steer, ax, A, dw):
+    """Per-wheel steer angles (Ackermann where configured) from the mean steer of each axle."""
+    for a in range(A):
+        d = steer[a]
+        L = ax[a, A_ACKL]
+        if L > 0.0 and abs(d) > 1e-9:
+            t = math.tan(d)
+            ht = ax[a, A_HT]
+            dw[a, 0] = math.atan2(L * t, L - ht * t) if d > 0 else -math.atan2(-L * t, L - ht * t)
+            dw[a, 1] = math.atan2(L * t, L + ht * t) if d > 0 else -math.atan2(-L * t, L + ht * t)
+        else:
+            dw[a, 0] = d
+            dw[a, 1] = d
+
+
+@njit(cache=True)
+def _contact_velocities(vel, ax, axle_unit, A, dw, uw, vw):
+    for a in range(A):
+        i = axle_unit[a]
+        u = vel[i, 0]
+        v = vel[i, 1]
+        r = vel[i, 2]
+        x = ax[a, A_X]
+        for s in range(2):
+            y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
+            vx = u - r * y
+            vy = v + r * x
+            c = math.cos(dw[a, s])
+            sn = math.sin(dw[a, s])
+            uw[a, s] = c * vx + sn * vy
+            vw[a, s] = -sn * vx + c * vy
+
+
+@njit(cache=True)
+def _tyres(model, uw, vw, omega, fz, mu, ax, A, vlow, fx, fy):
+    for a in range(A):
+        R = ax[a, A_R]
+        for s in range(2):
+            sx, sy = wheel_slips(uw[a, s], vw[a, s], omega[a, s], R, vlow)
+            fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[a, s], mu[a, s], ax[a, A_CS], ax[a, A_CA])
+
+
+@njit(cache=True)
+def _gen_force(i, k, d, c, s, un, cp, out):
+    """Generalised force (F_x, F_y, N, M_roll) on unit i from a unit force along axis d of coupling
+    k's force (expressed in the trailing unit's frame, acting on the trailing unit)."""
+    lx = 1.0 if d == 0 else 0.0
+    ly = 1.0 - lx
+    if k == i:  # unit i leads coupling k: force -R^T lambda at x_f
+        Fx = -(c * lx + s * ly)
+        Fy = -(-s * lx + c * ly)
+        x = cp[k, C_XF]
+    else:  # unit i trails coupling k (k == i - 1)
+        Fx = lx
+        Fy = ly
+        x = cp[k, C_XR]
+    out[0] = Fx
+    out[1] = Fy
+    out[2] = x * Fy
+    out[3] = -(cp[k, C_Z] - un[i, U_HRC]) * Fy
+
+
+@njit(cache=True)
+def _matvec4(M, f, out):
+    for r in range(4):
+        out[r] = M[r, 0] * f[0] + M[r, 1] * f[1] + M[r, 2] * f[2] + M[r, 3] * f[3]
+
+
+@njit(cache=True)
+def _solve_inplace(S, b, n):
+    """Gaussian elimination with partial pivoting; b is overwritten with the solution."""
+    for col in range(n):
+        piv = col
+        best = abs(S[col, col])
+        for rr in range(col + 1, n):
+            if abs(S[rr, col]) > best:
+                best = abs(S[rr, col])
+                piv = rr
+        if piv != col:
+            for cc in range(n):
+                tmp = S[col, cc]
+                S[col, cc] = S[piv, cc]
+                S[piv, cc] = tmp
+            tmp = b[col]
+            b[col] = b[piv]
+            b[piv] = tmp
+        p = S[col, col]
+        for rr in range(col + 1, n):
+            fct = S[rr, col] / p
+            if fct != 0.0:
+                for cc in range(col, n):
+                    S[rr, cc] -= fct * S[col, cc]
+                b[rr] -= fct * b[col]
+    for rr in range(n - 1, -1, -1):
+        acc = b[rr]
+        for cc in range(rr + 1, n):
+            acc -= S[rr, cc] * b[cc]
+        b[rr] = acc / S[rr, rr]
+
+
+@njit(cache=True)
+def _accelerations(vel, yaw, roll, fx, fy, dw, un, ax, cp, uminv, misc, axle_unit, U, A, C,
+                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b):
+    """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
+
+    Also returns per-unit sums of tyre F_x (unit frame) and per-axle sums of tyre F_y (unit frame),
+    which the load-transfer model uses."""
+    gr = misc[M_GRADE]
+    cb = misc[M_CAMBER]
+    gx = -G * math.sin(gr)
+    gy = -G * math.sin(cb)
+    gz = G * math.cos(gr) * math.cos(cb)
+    for i in range(U):
+        for q in range(4):
+            f[i, q] = 0.0
+        fxu_unit[i] = 0.0
+    for a in range(A):
+        i = axle_unit[a]
+        x = ax[a, A_X]
+        fyu_axle[a] = 0.0
+        for s in range(2):
+            y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
+            c = math.cos(dw[a, s])
+            sn = math.sin(dw[a, s])
+            fxu = fx[a, s] * c - fy[a, s] * sn
+            fyu = fx[a, s] * sn + fy[a, s] * c
+            f[i, 0] += fxu
+            f[i, 1] += fyu
+            f[i, 2] += x * fyu - y * fxu
+            fxu_unit[i] += fxu
+            fyu_axle[a] += fyu
+    for i in range(U):
+        m = un[i, U_M]
+        msh = un[i, U_MS] * un[i, U_HS]
+        u = vel[i, 0]
+        v = vel[i, 1]
+        r = vel[i, 2]
+        p = vel[i, 3]
+        ph = roll[i]
+        f[i, 0] += m * v * r + m * gx
+        f[i, 1] += -m * u * r + m * gy
+        f[i, 3] += msh * u * r + msh * (gz * math.sin(ph) - gy * math.cos(ph)) - un[i, U_KROLL] * ph \
+            - un[i, U_CROLL] * p
+    for j in range(C):
+        kc = cp[j, C_KROLL]
+        if kc > 0.0:
+            dm = kc * (roll[j + 1] - roll[j])
+            f[j, 3] += dm
+            f[j + 1, 3] -= dm
+    for i in range(U):
+        _matvec4(uminv[i], f[i], tmp4)
+        for q in range(4):
+            a0[i, q] = tmp4[q]
+    if C > 0:
+        # e[i, k, d] = Minv_i B_i(k, d) for the couplings touching unit i
+        for i in range(U):
+            for k in range(C):
+                if k == i or k == i - 1:
+                    Gm = yaw[k] - yaw[k + 1]
+                    cG = math.cos(Gm)
+                    sG = math.sin(Gm)
+                    for d in range(2):
+                        _gen_force(i, k, d, cG, sG, un, cp, tmp4b)
+                        _matvec4(uminv[i], tmp4b, tmp4)
+                        for q in range(4):
+                            e[i, k, d, q] = tmp4[q]
+        for j in range(C):
+            fi = j
+            ri = j + 1
+            Gm = yaw[fi] - yaw[ri]
+            cG = math.cos(Gm)
+            sG = math.sin(Gm)
+            xf = cp[j, C_XF]
+            xr = cp[j, C_XR]
+            # velocity-product terms of the differentiated constraint
+            wf0 = vel[fi, 0]
+            wf1 = vel[fi, 1] + vel[fi, 2] * xf
+            wr0 = vel[ri, 0]
+            wr1 = vel[ri, 1] + vel[ri, 2] * xr
+            rf = vel[fi, 2]
+            rr = vel[ri, 2]
+            # gamma = r_r J w_r - R (r_f J w_f), J w = (-w1, w0)
+            jf0 = -rf * wf1
+            jf1 = rf * wf0
+            g0 = -rr * wr1 - (cG * jf0 - sG * jf1)
+            g1 = rr * wr0 - (sG * jf0 + cG * jf1)
+            pf0 = a0[fi, 0]
+            pf1 = a0[fi, 1] + xf * a0[fi, 2]
+            pr0 = a0[ri, 0]
+            pr1 = a0[ri, 1] + xr * a0[ri, 2]
+            b[2 * j] = g0 - ((cG * pf0 - sG * pf1) - pr0)
+            b[2 * j + 1] = g1 - ((sG * pf0 + cG * pf1) - pr1)
+            for k in range(C):
+                for d in range(2):
+                    col = 2 * k + d
+                    ef0 = 0.0
+                    ef1 = 0.0
+                    er0 = 0.0
+                    er1 = 0.0
+                    if k == fi or k == fi - 1:
+                        ef0 = e[fi, k, d, 0]
+                        ef1 = e[fi, k, d, 1] + xf * e[fi, k, d, 2]
+                    if k == ri or k == ri - 1:
+                        er0 = e[ri, k, d, 0]
+                        er1 = e[ri, k, d, 1] + xr * e[ri, k, d, 2]
+                    S[2 * j, col] = (cG * ef0 - sG * ef1) - er0
+                    S[2 * j + 1, col] = (sG * ef0 + cG * ef1) - er1
+        _solve_inplace(S, b, 2 * C)
+        for k in range(C):
+            lam[k, 0] = b[2 * k]
+            lam[k, 1] = b[2 * k + 1]
+    for i in range(U):
+        for q in range(4):
+            acc[i, q] = a0[i, q]
+        for k in range(C):
+            if k == i or k == i - 1:
+                for d in range(2):
+                    l = b[2 * k + d]
+                    for q in range(4):
+                        acc[i, q] += l * e[i, k, d, q]
+
+
+@njit(cache=True)
+def _project(vel, yaw, cp, C):
+    """Trailing units' (u, v) from the coupling velocity constraints, front to back."""
+    for j in range(C):
+        Gm = yaw[j] - yaw[j + 1]
+        c = math.cos(Gm)
+        s = math.sin(Gm)
+        w0 = vel[j, 0]
+        w1 = vel[j, 1] + vel[j, 2] * cp[j, C_XF]
+        vel[j + 1, 0] = c * w0 - s * w1
+        vel[j + 1, 1] = s * w0 + c * w1 - vel[j + 1, 2] * cp[j, C_XR]
+
+
+@njit(cache=True)
+def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, axle_unit, fcv, U, A, C,
+                    qs, vrear):
+    """Quasi-static normal loads per wheel (may be negative: lift-off)."""
+    gr = misc[M_GRADE]
+    cb = misc[M_CAMBER]
+    gz = G * math.cos(gr) * math.cos(cb)
+    for i in range(U):
+        vrear[i] = 0.0
+    for i in range(U - 1, -1, -1):
+        h = un[i, U_H]
+        P = un[i, U_M] * gz + vrear[i]
+        Q = -h * fxu_unit[i]
+        if i < C:  # unit i leads coupling i: longitudinal force on i and the load from unit i+1
+            Gm = yaw[i] - yaw[i + 1]
+            fcx = -(math.cos(Gm) * lam[i, 0] + math.sin(Gm) * lam[i, 1])
+            Q += -(h - cp[i, C_Z]) * fcx + cp[i, C_XF] * vrear[i]
+        if i > 0:  # unit i trails coupling i - 1
+            Q += -(h - cp[i - 1, C_Z]) * lam[i - 1, 0]
+        if usup[i, 3] < 0.0:
+            alpha = P * usup[i, 0]
+            beta = 0.0
+        else:
+            alpha = usup[i, 0] * P + usup[i, 1] * Q
+            beta = usup[i, 1] * P + usup[i, 2] * Q
+        for a in range(A):
+            if axle_unit[a] == i:
+                fa = alpha + beta * ax[a, A_XS]
+                T = 2.0 * ax[a, A_HT]
+                dfz = (ax[a, A_KROLL] * roll[i] + fyu_axle[a] * ax[a, A_HRC]) / T
+                qs[a, 0] = 0.5 * fa - dfz
+                qs[a, 1] = 0.5 * fa + dfz
+        if i > 0 and fcv[i] == 1:
+            vrear[i - 1] = alpha + beta * cp[i - 1, C_XR]
+
+
+@njit(cache=True)
+def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
+                steer_cmd, drive, brake,
+                unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub):
+    """Advance every environment by ``dt`` in ``nsub`` substeps, in place."""
+    N = pos.shape[0]
+    U = unit.shape[1]
+    A = axle.shape[1]
+    C = coup.shape[1]
+    h = dt / nsub
+    dw = np.zeros((A, 2))
+    uw = np.zeros((A, 2))
+    vw = np.zeros((A, 2))
+    fx = np.zeros((A, 2))
+    fy = np.zeros((A, 2))
+    fx1 = np.zeros((A, 2))
+    fy1 = np.zeros((A, 2))
+    om1 = np.zeros((A, 2))
+    acc = np.zeros((U, 4))
+    lam = np.zeros((max(C, 1), 2))
+    fxu_unit = np.zeros(U)
+    fyu_axle = np.zeros(A)
+    f = np.zeros((U, 4))
+    a0 = np.zeros((U, 4))
+    e = np.zeros((U, max(C, 1), 2, 4))
+    S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
+    b = np.zeros(max(2 * C, 1))
+    tmp4 = np.zeros(4)
+    tmp4b = np.zeros(4)
+    qs = np.zeros((A, 2))
+    vrear = np.zeros(U)
+    for n in range(N):
+        un = unit[n]
+        ax = axle[n]
+        cp = coup[n]
+        ms = misc[n]
+        vlow = ms[M_VLOW]
+        afz = 1.0 - math.exp(-h / ms[M_TAUFZ])
+        td = min(max(drive[n], -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
+        for _ in range(nsub):
+            # steering with rate limits
+            for a in range(A):
+                smax = ax[a, A_SMAX]
+                if smax > 0.0:
+                    cmd = min(max(steer_cmd[n, a], -smax), smax)
+                    dmax = ax[a, A_SRATE] * h
+                    steer[n, a] += min(max(cmd - steer[n, a], -dmax), dmax)
+            _wheel_steer(steer[n], ax, A, dw)
+            _contact_velocities(vel[n], ax, axle_unit, A, dw, uw, vw)
+            # wheel spin, implicit in the tyre force
+            _tyres(model, uw, vw, omega[n], fz[n], mu[n], ax, A, vlow, fx, fy)
+            for a in range(A):
+                for s in range(2):
+                    om1[a, s] = omega[n, a, s] + 0.01
+            _tyres(model, uw, vw, om1, fz[n], mu[n], ax, A, vlow, fx1, fy1)
+            for a in range(A):
+                R = ax[a, A_R]
+                Iw = ax[a, A_IW]
+                for s in range(2):
+                    k = max((fx1[a, s] - fx[a, s]) / 0.01, 0.0)
+                    ieff = Iw + h * R * k
+                    tnet = td * ax[a, A_DRIVE] - R * fx[a, s]
+                    tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
+                    om = omega[n, a, s]
+                    if om > 1e-9:
+                        om_new = om + h * (tnet - tb) / ieff
+                        if om_new < 0.0:
+                            om_new = 0.0
+                    elif om < -1e-9:
+                        om_new = om + h * (tnet + tb) / ieff
+                        if om_new > 0.0:
+                            om_new = 0.0
+                    else:
+                        if tnet > tb:
+                            om_new = h * (tnet - tb) / ieff
+                        elif tnet < -tb:
+                            om_new = h * (tnet + tb) / ieff
+                        else:
+                            om_new = 0.0
+                    omega[n, a, s] = om_new
+            _tyres(model, uw, vw, omega[n], fz[n], mu[n], ax, A, vlow, fx, fy)
+            _accelerations(vel[n], yaw[n], roll[n], fx, fy, dw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
+                           acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b)
+            for i in range(U):
+                for q in range(4):
+                    vel[n, i, q] += h * acc[i, q]
+                yaw[n, i] += h * vel[n, i, 2]
+                roll[n, i] += h * vel[n, i, 3]
+            c0 = math.cos(yaw[n, 0])
+            s0 = math.sin(yaw[n, 0])
+            pos[n, 0] += h * (c0 * vel[n, 0, 0] - s0 * vel[n, 0, 1])
+            pos[n, 1] += h * (s0 * vel[n, 0, 0] + c0 * vel[n, 0, 1])
+            _project(vel[n], yaw[n], cp, C)
+            _fz_quasistatic(yaw[n], roll[n], lam, fxu_unit, fyu_axle, un, ax, cp, usup[n], ms, axle_unit, fcv,
+                            U, A, C, qs, vrear)
+            for a in range(A):
+                for s in range(2):
+                    fz[n, a, s] += afz * (max(qs[a, s], 0.0) - fz[n, a, s])
+        # diagnostics of the last substep
+        for a in range(A):
+            R = ax[a, A_R]
+            for s in range(2):
+                tyre[n, a, s, T_FX] = fx[a, s]
+                tyre[n, a, s, T_FY] = fy[a, s]
+                wr = omega[n, a, s] * R
+                tyre[n, a, s, T_SLIP] = (wr - uw[a, s]) / max(abs(uw[a, s]), vlow)
+                tyre[n, a, s, T_ALPHA] = math.atan2(vw[a, s], max(abs(uw[a, s]), vlow))
+                tyre[n, a, s, T_FZQS] = qs[a, s]
+        for k in range(C):
+            hitch[n, k, 0] = lam[k, 0]
+            hitch[n, k, 1] = lam[k, 1]
+        for i in range(U):
+            accout[n, i, 0] = acc[i, 0] - vel[n, i, 1] * vel[n, i, 2]
+            accout[n, i, 1] = acc[i, 1] + vel[n, i, 0] * vel[n, i, 2]
+        t[n] += dt
+
+
+@njit(cache=True)
+def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, axle_unit, fcv, model, out):
+    """Continuous-time right-hand side for one environment (reference integration with scipy).
+
+    x = [X0, Y0, psi(U), phi(U), u0, v0, r(U), p(U), omega(A*2), fz(A*2)]; the trailing units' (u, v)
+    follow from the constraints. Steering is held at ``steer_w_axle`` (mean steer per axle)."""
+    U = un.shape[0]
+    A = ax.shape[0]
+    C = cp.shape[0]
+    yaw = x[2:2 + U].copy()
+    roll = x[2 + U:2 + 2 * U].copy()
+    o = 2 + 2 * U
+    vel = np.zeros((U, 4))
+    vel[0, 0] = x[o]
+    vel[0, 1] = x[o + 1]
+    for i in range(U):
+        vel[i, 2] = x[o + 2 + i]
+        vel[i, 3] = x[o + 2 + U + i]
+    _project(vel, yaw, cp, C)
+    ow = o + 2 + 2 * U
+    omega = x[ow:ow + 2 * A].copy().reshape((A, 2))
+    fz = x[ow + 2 * A:ow + 4 * A].copy().reshape((A, 2))
+    dw = np.zeros((A, 2))
+    uw = np.zeros((A, 2))
+    vw = np.zeros((A, 2))
+    fx = np.zeros((A, 2))
+    fy = np.zeros((A, 2))
+    _wheel_steer(steer_w_axle, ax, A, dw)
+    _contact_velocities(vel, ax, axle_unit, A, dw, uw, vw)
+    _tyres(model, uw, vw, omega, fz, mu, ax, A, ms[M_VLOW], fx, fy)
+    acc = np.zeros((U, 4))
+    lam = np.zeros((max(C, 1), 2))
+    fxu_unit = np.zeros(U)
+    fyu_axle = np.zeros(A)
+    f = np.zeros((U, 4))
+    a0 = np.zeros((U, 4))
+    e = np.zeros((U, max(C, 1), 2, 4))
+    S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
+    b = np.zeros(max(2 * C, 1))
+    _accelerations(vel, yaw, roll, fx, fy, dw, un, ax, cp, uminv, ms, axle_unit, U, A, C,
+                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, np.zeros(4), np.zeros(4))
+    qs = np.zeros((A, 2))
+    _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, ms, axle_unit, fcv, U, A, C, qs,
+                    np.zeros(U))
+    c0 = math.cos(yaw[0])
+    s0 = math.sin(yaw[0])
+    out[0] = c0 * vel[0, 0] - s0 * vel[0, 1]
+    out[1] = s0 * vel[0, 0] + c0 * vel[0, 1]
+    for i in range(U):
+        out[2 + i] = vel[i, 2]
+        out[2 + U + i] = vel[i, 3]
+    out[o] = acc[0, 0]
+    out[o + 1] = acc[0, 1]
+    for i in range(U):
+        out[o + 2 + i] = acc[i, 2]
+        out[o + 2 + U + i] = acc[i, 3]
+    td = min(max(drive, -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
+    for a in range(A):
+        for s in range(2):
+            R = ax[a, A_R]
+            tb = min(max(brake[a, s], 0.0), ax[a, A_TBMAX])
+            sg = 1.0 if omega[a, s] > 0 else (-1.0 if omega[a, s] < 0 else 0.0)
+            out[ow + 2 * a + s] = (td * ax[a, A_DRIVE] - tb * sg - R * fx[a, s]) / ax[a, A_IW]
+            out[ow + 2 * A + 2 * a + s] = (max(qs[a, s], 0.0) - fz[a, s]) / ms[M_TAUFZ]
