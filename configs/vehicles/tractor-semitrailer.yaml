@@ -67,8 +67,13 @@ units:
     rear_x_m: -6.815
     width_m: 2.55
     axles:
-      - {x_m: -1.255, track_m: 2.04, tyre: trailer, brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
-      - {x_m: -2.565, track_m: 2.04, tyre: trailer, brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
-      - {x_m: -3.875, track_m: 2.04, tyre: trailer, brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
+      # steerable for the trailer-steering laws (seed 001 section 5 limits of the CVDC A-trailer axles);
+      # with zero command they are ordinary fixed axles
+      - {x_m: -1.255, track_m: 2.04, tyre: trailer, steer_max_deg: 16.7, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
+      - {x_m: -2.565, track_m: 2.04, tyre: trailer, steer_max_deg: 16.7, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
+      - {x_m: -3.875, track_m: 2.04, tyre: trailer, steer_max_deg: 23.5, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
 couplings:
   - {kind: fifth-wheel, front_x_m: -2.142, rear_x_m: 5.535, height_m: 1.15, roll_stiffness_Nm_per_rad: 8000000}

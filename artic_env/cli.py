@@ -1,0 +1,91 @@
+"""Command line: ``artic list`` and ``artic simulate SCENARIO [--vehicle V] [--set K=V]... [--csv P]
+[--summary P] [--plot P]``."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+
+def _jsonable(o):
+    if isinstance(o, dict):
+        return {str(k): _jsonable(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_jsonable(v) for v in o]
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return o
+
+
+def cmd_list(args) -> int:
+    from .scenarios import list_scenarios, load_scenario
+    from .vehicles import list_vehicles, load_vehicle
+    print("scenarios:")
+    for n in list_scenarios():
+        sc = load_scenario(n)
+        print(f"  {n:22s} {sc.description.splitlines()[0][:90] if sc.description else ''}")
+    print("vehicles:")
+    for n in list_vehicles():
+        v = load_vehicle(n)
+        print(f"  {n:22s} {v.n_units} units, {v.n_axles} axles, {v.total_mass_kg / 1000:.1f} t")
+    return 0
+
+
+def cmd_simulate(args) -> int:
+    from .scenarios import ScenarioError, load_scenario, parse_set, run, write_csv
+    from .vehicles import VehicleConfigError
+    try:
+        over = parse_set(args.set or [])
+        if args.vehicle:
+            over["vehicle"] = args.vehicle
+        sc = load_scenario(args.scenario, over)
+    except (ScenarioError, VehicleConfigError) as e:
+        print(f"artic: error: {e}", file=sys.stderr)
+        return 2
+    res = run(sc, progress=not args.quiet)
+    if args.csv:
+        write_csv(res.columns, args.csv)
+    if args.summary:
+        with open(args.summary, "w") as f:
+            json.dump(_jsonable(res.summary), f, indent=2)
+    if args.plot:
+        from .plot import plot_run
+        plot_run(res.columns, args.plot, title=f"{sc.name} ({sc.vehicle.name})", summary=res.summary)
+    s = res.summary
+    art = ", ".join(f"{a:.1f}" for a in s["max_abs_articulation_deg"])
+    off = ", ".join(f"{o:.2f}" for o in s["max_offtracking_m"])
+    print(f"{sc.name} with {sc.vehicle.name}: {s['duration_s']:.2f} s simulated; max |articulation| [{art}] deg; "
+          f"max off-tracking [{off}] m; jack-knife {s['jackknife']}; rollover {s['rollover']}; "
+          f"final speed {s['final_speed_kmh']:.1f} km/h"
+          + (f"; stopped in {s['stop_distance_m']:.1f} m" if s["stop_distance_m"] is not None else ""))
+    if res.error is not None:
+        print(f"artic: error: {res.error} (the {len(res.columns['t'])} rows before it were written)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="artic", description="Articulated-vehicle dynamics and RL environments")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("list", help="list the built-in scenarios and vehicles")
+    p.set_defaults(func=cmd_list)
+    p = sub.add_parser("simulate", help="run a scenario and write CSV, summary JSON and plot")
+    p.add_argument("scenario", help="scenario name (configs/scenarios/) or YAML path")
+    p.add_argument("--vehicle", help="vehicle name (configs/vehicles/) or YAML path")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scenario parameter; vehicle.<dotted.key> reaches into the vehicle")
+    p.add_argument("--csv", help="write one row per sample here")
+    p.add_argument("--summary", help="write the summary JSON here")
+    p.add_argument("--plot", help="write a PNG of paths, articulation, tyre forces and roll here")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_simulate)
+    args = ap.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,117 @@
+"""The simulated driver of seed 001 section 4, batched, and brake profiles for scenarios.
+
+Lateral: the front axle centre of the tractor follows the route. Seed 001 uses proportional control
+on the lateral error of a single preview point (preview 0 m in its simulations), front steer limited
+to 45 degrees. With zero preview a pure proportional law on the front axle error needs the heading
+of the front wheels too, so this driver uses the front-axle (Stanley) form of it:
+
+    delta = k_psi * (psi_route(s_p) - psi_tractor) + atan(k_e * e_p / (|u| + u_soft))
+
+where e_p is the lateral error of the preview point (front axle centre plus ``preview_m`` ahead;
+positive to the right of the route, so a positive error steers left) and psi_route(s_p) the route
+heading there. At low speed it places the front wheels along the route tangent, so it steers the
+kinematic angle of a steady turn without any model of the vehicle.
+
+Longitudinal: proportional speed control (seed 001 section 4.2), a_cmd = k_v (u_ref - u); a positive
+command becomes drive torque on the driven axle(s), a negative one service braking in proportion to
+each wheel's static load.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..dynamics import State, geometry, static_loads
+from ..dynamics.params import A_R, A_TBMAX, A_X, G, Params
+from ..roads import Route
+
+
+def _wrap(a):
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+@dataclass
+class DriverGains:
+    preview_m: float = 0.0
+    lateral_gain: float = 1.0  # k_e, 1/s (per m of error at 1 m/s)
+    heading_gain: float = 1.0  # k_psi
+    soft_speed: float = 1.0  # u_soft, m/s
+    speed_gain_per_s: float = 1.0  # k_v, (m/s^2) per (m/s)
+
+
+class Driver:
+    """Route-following steering and speed holding for N environments on one route."""
+
+    def __init__(self, route: Route, params: Params, gains: DriverGains | None = None):
+        self.route = route
+        self.params = params
+        self.gains = gains or DriverGains()
+        self.hint = None
+        self.mass = params.total_mass()
+        self.static_fz = static_loads(params)
+        self.driven_R = params.axle[:, 0, A_R]
+        drive_axles = [k for k, (_, _, a) in enumerate(params.vehicle.axle_list) if a.driven]
+        self.drive_R = params.axle[:, drive_axles[0], A_R]
+        self.last = None
+
+    def reset(self, state: State, mask=None) -> None:
+        pts = self._preview_point(state)
+        proj = self.route.project(pts)
+        if self.hint is None or mask is None:
+            self.hint = proj.index
+        else:
+            self.hint = np.where(mask, proj.index, self.hint)
+
+    def _front_axle(self, state: State):
+        geo = geometry(state, self.params)
+        return geo["axle"][:, 0], geo
+
+    def _preview_point(self, state: State):
+        fa, _ = self._front_axle(state)
+        psi = state.yaw[:, 0]
+        L = self.gains.preview_m
+        return fa + L * np.stack([np.cos(psi), np.sin(psi)], -1)
+
+    def steer(self, state: State) -> tuple[np.ndarray, "object"]:
+        """Front road-wheel steer command (N,), rad, and the route projection of the preview point."""
+        pts = self._preview_point(state)
+        proj = self.route.project(pts, hint=self.hint)
+        self.hint = proj.index
+        g = self.gains
+        u = state.vel[:, 0, 0]
+        e = -proj.lateral  # positive when the vehicle is right of the route
+        delta = g.heading_gain * _wrap(proj.heading - state.yaw[:, 0]) + np.arctan(
+            g.lateral_gain * e / (np.abs(u) + g.soft_speed))
+        self.last = proj
+        return delta, proj
+
+    def speed(self, state: State, u_ref) -> tuple[np.ndarray, np.ndarray]:
+        """Drive torque (N,) and service brake torques (N, A, 2) holding the speed ``u_ref``."""
+        a_cmd = self.gains.speed_gain_per_s * (np.asarray(u_ref, float) - state.vel[:, 0, 0])
+        drive = np.where(a_cmd > 0, a_cmd * self.mass * self.drive_R, 0.0)
+        decel = np.maximum(-a_cmd, 0.0)
+        brake = service_brake(self.params, self.static_fz, decel)
+        return drive, brake
+
+
+def service_brake(params: Params, static_fz: np.ndarray, decel: np.ndarray) -> np.ndarray:
+    """Brake torque per wheel side for a deceleration demand (N,) m/s^2, distributed in proportion to
+    each wheel's static load (ideal distribution), limited by each brake's capacity."""
+    T = (np.asarray(decel, float)[:, None, None] / G) * static_fz * params.axle[:, :, A_R][:, :, None]
+    return np.minimum(T, params.axle[:, :, A_TBMAX][:, :, None])
+
+
+@dataclass
+class BrakeProfile:
+    """Pedal straight to the brakes: from ``start`` the level ramps to ``level`` (fraction of every
+    brake's capacity) in ``ramp_s``; ``factors`` (A, 2) scales each wheel (0 = no brake there)."""
+
+    level: float
+    ramp_s: float
+    factors: np.ndarray
+
+    def torque(self, params: Params, elapsed: np.ndarray) -> np.ndarray:
+        ramp = np.clip(np.asarray(elapsed, float) / max(self.ramp_s, 1e-9), 0.0, 1.0)
+        ramp = np.where(np.asarray(elapsed) >= 0, ramp, 0.0)
+        return (self.level * ramp)[:, None, None] * params.axle[:, :, A_TBMAX][:, :, None] * self.factors[None]

@@ -1,0 +1,119 @@
+"""Performance measures shared by the CLI, the environments' info and evaluation.
+
+- articulation angle of each coupling (yaw of the leading unit minus the trailing unit);
+- off-tracking: signed distance of each trailing unit's rear end (its follow point) from the path
+  traced by hitch 0 (the tractor's fifth wheel), positive towards the inside of the turn (seed 001
+  section 8);
+- load transfer ratio per unit, |sum F_z,right - sum F_z,left| / sum F_z;
+- jack-knife flag (|articulation| beyond a threshold) and rollover flag (every wheel of one side of a
+  unit unloaded).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .dynamics import T_FZQS, State, articulation
+from .dynamics.params import Params
+
+
+class PathHistory:
+    """Batched breadcrumb trail of one point per environment (the path of hitch 0).
+
+    Points are appended whenever the point has moved ``ds`` since the last one; when the buffer is
+    full the oldest half is dropped (all environments at once, vectorised)."""
+
+    def __init__(self, n_envs: int, ds: float = 0.2, max_points: int = 1024):
+        self.ds = ds
+        self.K = max_points
+        self.buf = np.zeros((n_envs, max_points, 2))
+        self.count = np.zeros(n_envs, dtype=np.int64)
+
+    def reset(self, xy: np.ndarray, heading: np.ndarray, back_m: float = 60.0, mask=None) -> None:
+        """Start the trails at ``xy`` with a straight lead-in of ``back_m`` behind it along ``heading``
+        (the vehicle starts in line, as if it had driven straight)."""
+        N = self.buf.shape[0]
+        mask = np.ones(N, bool) if mask is None else np.asarray(mask, bool)
+        n = int(min(back_m / self.ds, self.K // 2)) + 1
+        d = np.linspace(-(n - 1) * self.ds, 0.0, n)
+        hd = np.broadcast_to(np.asarray(heading, float), (N,))
+        xy = np.asarray(xy, float)
+        pts = xy[:, None, :] + d[None, :, None] * np.stack([np.cos(hd), np.sin(hd)], -1)[:, None, :]
+        self.buf[mask, :n] = pts[mask]
+        self.count[mask] = n
+
+    def append(self, xy: np.ndarray) -> None:
+        N = self.buf.shape[0]
+        rows = np.arange(N)
+        last = self.buf[rows, self.count - 1]
+        move = np.hypot(*(xy - last).T) >= self.ds
+        if not move.any():
+            return
+        full = move & (self.count >= self.K)
+        if full.any():
+            h = self.K // 2
+            self.buf[full, : self.K - h] = self.buf[full, h:]
+            self.count[full] -= h
+        idx = self.count[move]
+        self.buf[rows[move], idx] = xy[move]
+        self.count[move] += 1
+
+    def closest(self, pts: np.ndarray, look: int = 10):
+        """For points (N, 2): signed distance from the trail (positive left of its direction), the
+        trail heading at the closest point, and the turn direction there (+1 left, -1 right; +1 on a
+        straight)."""
+        N, K = self.buf.shape[:2]
+        a = self.buf[:, :-1]
+        ab = self.buf[:, 1:] - a
+        valid = np.arange(K - 1)[None, :] < (self.count[:, None] - 1)
+        L2 = np.maximum((ab ** 2).sum(-1), 1e-12)
+        t = np.clip(((pts[:, None, :] - a) * ab).sum(-1) / L2, 0.0, 1.0)
+        proj = a + t[..., None] * ab
+        d2 = ((pts[:, None, :] - proj) ** 2).sum(-1)
+        d2 = np.where(valid, d2, np.inf)
+        j = np.argmin(d2, axis=1)
+        rows = np.arange(N)
+        abj = ab[rows, j]
+        rel = pts - proj[rows, j]
+        left = np.sign(abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]) * np.sqrt(d2[rows, j])
+        heading = np.arctan2(abj[:, 1], abj[:, 0])
+        j0 = np.clip(j - look, 0, None)
+        j1 = np.maximum(np.minimum(j + look, self.count - 2), 0)
+        h0 = np.arctan2(ab[rows, j0, 1], ab[rows, j0, 0])
+        h1 = np.arctan2(ab[rows, j1, 1], ab[rows, j1, 0])
+        dh = (h1 - h0 + np.pi) % (2 * np.pi) - np.pi
+        turn = np.where(np.abs(dh) > 1e-3, np.sign(dh), 1.0)
+        return left, heading, turn
+
+    def offset(self, pts: np.ndarray, look: int = 10) -> np.ndarray:
+        """Signed distance of ``pts`` (N, 2) from the trail, positive towards the inside of the turn."""
+        left, _, turn = self.closest(pts, look)
+        return left * turn
+
+
+def ltr(state: State, params: Params) -> np.ndarray:
+    """Signed load transfer ratio per unit (N, U): (right - left) / total, positive = right loaded."""
+    fz = state.tyre[..., T_FZQS]
+    U = params.n_units
+    out = np.zeros((state.n_envs, U))
+    for i in range(U):
+        m = params.axle_unit == i
+        left = fz[:, m, 0].sum(axis=1)
+        right = fz[:, m, 1].sum(axis=1)
+        out[:, i] = (right - left) / np.maximum(right + left, 1e-9)
+    return out
+
+
+def rollover_flags(state: State, params: Params) -> np.ndarray:
+    """(N, U) bool: every wheel of one side of the unit has lifted (quasi-static load <= 0)."""
+    fz = state.tyre[..., T_FZQS]
+    U = params.n_units
+    out = np.zeros((state.n_envs, U), bool)
+    for i in range(U):
+        m = params.axle_unit == i
+        out[:, i] = (fz[:, m, 0] <= 0).all(axis=1) | (fz[:, m, 1] <= 0).all(axis=1)
+    return out
+
+
+def jackknife_flags(state: State, threshold_deg: float) -> np.ndarray:
+    """(N, C) bool: |articulation| of the coupling exceeds ``threshold_deg``."""
+    return np.abs(np.degrees(articulation(state))) > threshold_deg

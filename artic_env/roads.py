@@ -1,0 +1,179 @@
+"""Routes: sequences of straights, arcs and lane changes; distance along and signed lateral error.
+
+A route is described by a list of segments (YAML or Python dicts), each a one-key mapping:
+
+    - straight: {length_m: 50}
+    - arc: {radius_m: 12.5, angle_deg: 90}        # positive angle turns left
+    - lane-change: {length_m: 60, offset_m: 3.5}  # cosine-shaped lateral shift, positive to the left
+
+It is sampled into a dense polyline (``ds``); the last heading is continued by a straight tail so that
+projection stays defined past the end. ``lateral`` is positive to the left of the direction of travel.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+SEGMENT_KEYS = {"straight": {"length_m"}, "arc": {"radius_m", "angle_deg"},
+                "lane-change": {"length_m", "offset_m"}}
+
+
+class RouteError(ValueError):
+    pass
+
+
+def _seg_points(kind: str, spec: Mapping[str, float], ds: float):
+    """Local samples (x, y, heading, curvature) of one segment starting at the origin heading +x."""
+    if kind == "straight":
+        L = float(spec["length_m"])
+        n = max(int(math.ceil(L / ds)), 1)
+        s = np.linspace(0.0, L, n + 1)
+        return s, np.zeros_like(s), np.zeros_like(s), np.zeros_like(s)
+    if kind == "arc":
+        R = float(spec["radius_m"])
+        ang = math.radians(float(spec["angle_deg"]))
+        L = abs(ang) * R
+        n = max(int(math.ceil(L / ds)), 1)
+        th = np.linspace(0.0, ang, n + 1)
+        sg = 1.0 if ang >= 0 else -1.0
+        x = R * np.sin(np.abs(th))
+        y = sg * R * (1.0 - np.cos(th))
+        return x, y, th, np.full_like(th, sg / R)
+    if kind == "lane-change":
+        L = float(spec["length_m"])
+        off = float(spec["offset_m"])
+        n = max(int(math.ceil(L / ds)), 2)
+        x = np.linspace(0.0, L, 4 * n + 1)
+        y = 0.5 * off * (1.0 - np.cos(np.pi * x / L))
+        dy = 0.5 * off * np.pi / L * np.sin(np.pi * x / L)
+        ddy = 0.5 * off * (np.pi / L) ** 2 * np.cos(np.pi * x / L)
+        hd = np.arctan(dy)
+        k = ddy / (1.0 + dy ** 2) ** 1.5
+        return x, y, hd, k
+    raise RouteError(f"unknown segment type {kind!r} (use {', '.join(SEGMENT_KEYS)})")
+
+
+def parse_segments(segments: Sequence[Any], where: str = "route") -> list[tuple[str, dict]]:
+    out = []
+    if not isinstance(segments, (list, tuple)) or not segments:
+        raise RouteError(f"{where}: expected a non-empty list of segments")
+    for k, seg in enumerate(segments):
+        w = f"{where}[{k}]"
+        if not isinstance(seg, Mapping) or len(seg) != 1:
+            raise RouteError(f"{w}: each segment is a one-key mapping like {{straight: {{length_m: 50}}}}")
+        (kind, spec), = seg.items()
+        if kind not in SEGMENT_KEYS:
+            raise RouteError(f"{w}: unknown segment type {kind!r} (use {', '.join(SEGMENT_KEYS)})")
+        if not isinstance(spec, Mapping):
+            raise RouteError(f"{w}.{kind}: expected a mapping of parameters")
+        keys = set(spec)
+        if keys != SEGMENT_KEYS[kind]:
+            missing = SEGMENT_KEYS[kind] - keys
+            extra = keys - SEGMENT_KEYS[kind]
+            raise RouteError(f"{w}.{kind}: " + (f"missing {sorted(missing)} " if missing else "")
+                             + (f"unknown {sorted(extra)}" if extra else ""))
+        vals = {}
+        for key, val in spec.items():
+            if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
+                raise RouteError(f"{w}.{kind}.{key}: expected a finite number, got {val!r}")
+            vals[key] = float(val)
+        if kind in ("straight", "lane-change") and vals["length_m"] <= 0:
+            raise RouteError(f"{w}.{kind}.length_m: must be > 0")
+        if kind == "arc" and vals["radius_m"] <= 0:
+            raise RouteError(f"{w}.arc.radius_m: must be > 0")
+        out.append((kind, vals))
+    return out
+
+
+@dataclass
+class Projection:
+    s: np.ndarray  # distance along the route, m
+    lateral: np.ndarray  # signed lateral offset, positive left, m
+    heading: np.ndarray  # route heading at the projection, rad
+    curvature: np.ndarray  # route curvature at the projection, 1/m (positive left)
+    index: np.ndarray  # polyline segment index (use as the next hint)
+
+
+class Route:
+    """A dense polyline built from segments, with batched projection."""
+
+    def __init__(self, segments: Sequence[Any], start=(0.0, 0.0), heading: float = 0.0, ds: float = 0.25,
+                 tail_m: float = 300.0, name: str = ""):
+        self.segments = parse_segments(segments)
+        self.name = name
+        self.ds = ds
+        xs, ys, hs, ks = [np.array([start[0]])], [np.array([start[1]])], [np.array([heading])], [np.array([0.0])]
+        x0, y0, h0 = float(start[0]), float(start[1]), float(heading)
+        self.segment_start_s = []
+        s_acc = 0.0
+        for kind, spec in self.segments + [("straight", {"length_m": tail_m})]:
+            lx, ly, lh, lk = _seg_points(kind, spec, ds)
+            c, s = math.cos(h0), math.sin(h0)
+            gx = x0 + c * lx - s * ly
+            gy = y0 + s * lx + c * ly
+            xs.append(gx[1:]); ys.append(gy[1:]); hs.append(h0 + lh[1:]); ks.append(lk[1:])
+            x0, y0, h0 = float(gx[-1]), float(gy[-1]), float(h0 + lh[-1])
+            self.segment_start_s.append(s_acc)
+        self.xy = np.stack([np.concatenate(xs), np.concatenate(ys)], axis=1)
+        self.heading = np.concatenate(hs)
+        self.curvature = np.concatenate(ks)
+        d = np.hypot(*np.diff(self.xy, axis=0).T)
+        self.s = np.concatenate([[0.0], np.cumsum(d)])
+        self.length = float(self.s[-1] - tail_m)  # without the tail
+        self.end_xy = np.array([x0, y0])
+
+    # -- queries ------------------------------------------------------------------------
+    def project(self, pts: np.ndarray, hint: np.ndarray | None = None, window: int = 200) -> Projection:
+        """Project points (N, 2) onto the route. With ``hint`` (segment indices from a previous call)
+        only a window around it is searched, which keeps progress through loops (a 450-degree
+        roundabout passes the same place twice) and costs O(window) per point."""
+        pts = np.atleast_2d(np.asarray(pts, dtype=float))
+        N = pts.shape[0]
+        K = self.xy.shape[0] - 1
+        if hint is None:
+            cand = np.broadcast_to(np.arange(K), (N, K))
+        else:
+            hint = np.clip(np.asarray(hint, dtype=np.int64).reshape(N), 0, K - 1)
+            offs = np.arange(-window // 4, window)
+            cand = np.clip(hint[:, None] + offs[None, :], 0, K - 1)
+        a = self.xy[cand]  # (N, W, 2)
+        b = self.xy[cand + 1]
+        ab = b - a
+        L2 = np.maximum((ab ** 2).sum(-1), 1e-12)
+        t = np.clip(((pts[:, None, :] - a) * ab).sum(-1) / L2, 0.0, 1.0)
+        proj = a + t[..., None] * ab
+        dist2 = ((pts[:, None, :] - proj) ** 2).sum(-1)
+        j = np.argmin(dist2, axis=1)
+        rows = np.arange(N)
+        seg = cand[rows, j]
+        tt = t[rows, j]
+        abj = ab[rows, j]
+        rel = pts - proj[rows, j]
+        cross = abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]
+        lat = np.sign(cross) * np.sqrt(dist2[rows, j])
+        s = self.s[seg] + tt * (self.s[seg + 1] - self.s[seg])
+        hd = self.heading[seg] + tt * (self.heading[seg + 1] - self.heading[seg])
+        k = self.curvature[seg + 1]
+        return Projection(s, lat, hd, k, seg)
+
+    def at(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position (.., 2), heading and curvature at distance ``s`` along the route."""
+        s = np.clip(np.asarray(s, dtype=float), 0.0, self.s[-1])
+        x = np.interp(s, self.s, self.xy[:, 0])
+        y = np.interp(s, self.s, self.xy[:, 1])
+        return np.stack([x, y], axis=-1), np.interp(s, self.s, self.heading), np.interp(s, self.s, self.curvature)
+
+
+def route_from_spec(spec: Any, name: str = "") -> Route:
+    """A Route from a YAML value: a list of segments, or a mapping {segments: [...], start_xy_m: [x, y],
+    heading_deg: h}."""
+    if isinstance(spec, Mapping):
+        extra = set(spec) - {"segments", "start_xy_m", "heading_deg"}
+        if extra:
+            raise RouteError(f"route: unknown keys {sorted(extra)}")
+        start = spec.get("start_xy_m", (0.0, 0.0))
+        return Route(spec["segments"], start=start, heading=math.radians(spec.get("heading_deg", 0.0)), name=name)
+    return Route(spec, name=name)

@@ -1,0 +1,445 @@
+"""Scenarios: YAML files in ``configs/scenarios/`` run by one generic runner.
+
+A scenario file holds ``name``, ``description``, ``source``, ``params`` and ``route``. ``params``
+overrides the runner's defaults (``configs/scenarios/_defaults.yaml``, where every runner parameter is
+documented) and may add route parameters, which the route refers to as ``$name``:
+
+    params: {radius_m: 100.0, speed_kmh: 54.0}
+    route:
+      - straight: {length_m: 40}
+      - arc: {radius_m: $radius_m, angle_deg: 120}
+
+``load_scenario(name, {"speed_kmh": 30, "vehicle.units.1.mass_kg": 20000})`` applies overrides; a
+key that is neither a parameter of the scenario nor a dotted vehicle key raises ScenarioError.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import yaml
+
+from . import dynamics as dyn
+from .control.driver import BrakeProfile, Driver, DriverGains
+from .control.trailer_steering import STEERING_LAWS, make_trailer_steering
+from .dynamics.params import A_SMAX, U_M, build_params
+from .metrics import PathHistory, jackknife_flags, ltr, rollover_flags
+from .roads import Route, RouteError, route_from_spec
+from .vehicles import CONFIG_DIR, Vehicle, VehicleConfigError, load_vehicle
+
+SCENARIO_DIR = CONFIG_DIR / "scenarios"
+DEFAULTS_FILE = SCENARIO_DIR / "_defaults.yaml"
+
+
+class ScenarioError(ValueError):
+    pass
+
+
+@dataclass
+class Scenario:
+    name: str
+    description: str
+    source: str
+    params: dict
+    route_spec: Any
+    vehicle: Vehicle
+    path: str
+
+    def resolved(self) -> dict:
+        return {"name": self.name, "path": self.path, "params": dict(self.params), "route": self.route_spec}
+
+
+def list_scenarios() -> list[str]:
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml") if not p.name.startswith("_"))
+
+
+def _read_yaml(p: Path) -> Any:
+    try:
+        with open(p) as f:
+            return yaml.safe_load(f)
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"{p}: not valid YAML: {e}") from e
+
+
+def defaults() -> dict:
+    return dict(_read_yaml(DEFAULTS_FILE)["params"])
+
+
+def _type_check(key: str, value: Any, default: Any, where: str) -> Any:
+    if default is None or value is None:
+        return value
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{where}: {key}: expected true or false, got {value!r}")
+        return value
+    if isinstance(default, (int, float)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ScenarioError(f"{where}: {key}: expected a finite number, got {value!r}")
+        return type(default)(value) if isinstance(default, int) and float(value).is_integer() else float(value)
+    if isinstance(default, str) and not isinstance(value, str):
+        raise ScenarioError(f"{where}: {key}: expected a string, got {value!r}")
+    if isinstance(default, dict) and not isinstance(value, dict):
+        raise ScenarioError(f"{where}: {key}: expected a mapping, got {value!r}")
+    return value
+
+
+_CHOICES = {"model": dyn.MODELS + ("spatial",), "brake_on": ("all", "tractor", "trailers", "none"),
+            "trailer_steering": STEERING_LAWS}
+
+
+def _substitute(node: Any, params: Mapping[str, Any], used: set, where: str) -> Any:
+    if isinstance(node, str) and node.startswith("$"):
+        key = node[1:]
+        if key not in params:
+            raise ScenarioError(f"{where}: route refers to ${key}, which is not a parameter")
+        used.add(key)
+        return params[key]
+    if isinstance(node, list):
+        return [_substitute(x, params, used, where) for x in node]
+    if isinstance(node, dict):
+        return {k: _substitute(v, params, used, where) for k, v in node.items()}
+    return node
+
+
+def resolve_scenario_path(name_or_path: str | os.PathLike) -> Path:
+    s = str(name_or_path)
+    p = Path(s)
+    if p.suffix in (".yaml", ".yml") or os.sep in s:
+        if not p.exists():
+            raise ScenarioError(f"{s}: no such scenario file")
+        return p
+    cand = SCENARIO_DIR / f"{s}.yaml"
+    if not cand.exists():
+        raise ScenarioError(f"unknown scenario {s!r}; available: {', '.join(list_scenarios())}")
+    return cand
+
+
+def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] | None = None) -> Scenario:
+    path = resolve_scenario_path(name_or_path)
+    data = _read_yaml(path)
+    where = str(path)
+    if not isinstance(data, Mapping):
+        raise ScenarioError(f"{where}: expected a mapping")
+    extra = set(data) - {"name", "description", "source", "params", "route"}
+    if extra:
+        raise ScenarioError(f"{where}: unknown top-level keys {sorted(extra)}")
+    for k in ("name", "params", "route"):
+        if k not in data:
+            raise ScenarioError(f"{where}: {k}: missing required field")
+    base = defaults()
+    own = data["params"] or {}
+    params = dict(base)
+    for k, v in own.items():
+        params[k] = _type_check(k, v, base.get(k), where) if k in base else v
+    vehicle_over = {}
+    for k, v in (overrides or {}).items():
+        if k.startswith("vehicle."):
+            vehicle_over[k[len("vehicle."):]] = v
+            continue
+        if k not in params:
+            raise ScenarioError(f"unknown scenario parameter {k!r} for {data['name']}; known: "
+                                f"{', '.join(sorted(params))} (or vehicle.<dotted key>)")
+        if isinstance(params[k], dict) and "." not in k and not isinstance(v, dict):
+            raise ScenarioError(f"{k}: expected a mapping")
+        params[k] = _type_check(k, v, base.get(k, own.get(k)), "--set")
+    for k, choices in _CHOICES.items():
+        if params.get(k) not in choices:
+            raise ScenarioError(f"{where}: {k}: must be one of {', '.join(choices)}, got {params.get(k)!r}")
+    for k in ("dt", "duration_s"):
+        if not params[k] > 0:
+            raise ScenarioError(f"{where}: {k}: must be > 0, got {params[k]}")
+    if not (isinstance(params["substeps"], int) and params["substeps"] >= 1):
+        raise ScenarioError(f"{where}: substeps: must be an integer >= 1, got {params['substeps']!r}")
+    if not 0.05 <= params["mu"] <= 1.5:
+        raise ScenarioError(f"{where}: mu: must be within 0.05..1.5, got {params['mu']}")
+    used: set = set()
+    route = _substitute(copy.deepcopy(data["route"]), params, used, where)
+    unused = set(own) - set(base) - used
+    if unused:
+        raise ScenarioError(f"{where}: params {sorted(unused)} are neither runner parameters nor used by the route")
+    try:
+        route_from_spec(route)
+    except RouteError as e:
+        raise ScenarioError(f"{where}: {e}") from e
+    try:
+        vehicle = load_vehicle(params["vehicle"], vehicle_over)
+    except VehicleConfigError as e:
+        raise ScenarioError(str(e)) from e
+    return Scenario(str(data["name"]), str(data.get("description", "")), str(data.get("source", "")), params,
+                    route, vehicle, where)
+
+
+def parse_set(items: list[str]) -> dict:
+    """``KEY=VALUE`` strings to a dict; values are parsed as YAML scalars (numbers, true/false, ...)."""
+    out = {}
+    for it in items:
+        if "=" not in it:
+            raise ScenarioError(f"--set expects KEY=VALUE, got {it!r}")
+        k, v = it.split("=", 1)
+        out[k.strip()] = yaml.safe_load(v)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Output columns
+# ---------------------------------------------------------------------------------------------
+def frame_columns(state: dyn.State, params, geo: dict, offtracking: np.ndarray) -> dict[str, np.ndarray]:
+    """One sample of every output column, for all environments: name -> (N,) array (SI units unless
+    the name says otherwise)."""
+    cols: dict[str, np.ndarray] = {"t": state.t.copy()}
+    U, C = params.n_units, params.n_couplings
+    art = np.degrees(dyn.articulation(state))
+    for i in range(U):
+        cols[f"unit{i}_x"] = geo["cg"][:, i, 0]
+        cols[f"unit{i}_y"] = geo["cg"][:, i, 1]
+        cols[f"unit{i}_yaw"] = state.yaw[:, i]
+        cols[f"unit{i}_vx"] = state.vel[:, i, 0]
+        cols[f"unit{i}_vy"] = state.vel[:, i, 1]
+        cols[f"unit{i}_yaw_rate"] = state.vel[:, i, 2]
+        cols[f"unit{i}_roll"] = state.roll[:, i]
+        cols[f"unit{i}_ax"] = state.acc[:, i, 0]
+        cols[f"unit{i}_ay"] = state.acc[:, i, 1]
+        cols[f"unit{i}_rear_x"] = geo["rear"][:, i, 0]
+        cols[f"unit{i}_rear_y"] = geo["rear"][:, i, 1]
+    for j in range(C):
+        cols[f"hitch{j}_x"] = geo["hitch"][:, j, 0]
+        cols[f"hitch{j}_y"] = geo["hitch"][:, j, 1]
+        cols[f"articulation{j}_deg"] = art[:, j]
+        cols[f"hitch{j}_fx"] = state.hitch[:, j, 0]
+        cols[f"hitch{j}_fy"] = state.hitch[:, j, 1]
+    k_in_unit = {}
+    for a in range(params.n_axles):
+        i = int(params.axle_unit[a])
+        k = k_in_unit.get(i, 0)
+        k_in_unit[i] = k + 1
+        pre = f"unit{i}_axle{k}"
+        cols[f"{pre}_x"] = geo["axle"][:, a, 0]
+        cols[f"{pre}_y"] = geo["axle"][:, a, 1]
+        cols[f"{pre}_steer_deg"] = np.degrees(state.steer[:, a])
+        for s, S in enumerate("LR"):
+            cols[f"{pre}{S}_fx"] = state.tyre[:, a, s, dyn.T_FX]
+            cols[f"{pre}{S}_fy"] = state.tyre[:, a, s, dyn.T_FY]
+            cols[f"{pre}{S}_fz"] = state.fz[:, a, s]
+            cols[f"{pre}{S}_omega"] = state.omega[:, a, s]
+            cols[f"{pre}{S}_slip"] = state.tyre[:, a, s, dyn.T_SLIP]
+            cols[f"{pre}{S}_alpha_deg"] = np.degrees(state.tyre[:, a, s, dyn.T_ALPHA])
+            cols[f"{pre}{S}_mu"] = params.mu[:, a, s]
+    lt = ltr(state, params)
+    for i in range(U):
+        cols[f"ltr{i}"] = lt[:, i]
+    for i in range(1, U):
+        cols[f"offtracking{i}_m"] = offtracking[:, i - 1]
+    return cols
+
+
+def wheel_key_index(params, key: str) -> tuple[int, int]:
+    """'unit0_axle1R' -> (global axle index, side)."""
+    import re
+    m = re.fullmatch(r"unit(\d+)_axle(\d+)([LR])", key)
+    if not m:
+        raise ScenarioError(f"brake_factors: {key!r} is not a wheel name like unit0_axle0R")
+    i, k, side = int(m.group(1)), int(m.group(2)), m.group(3)
+    axles = [a for a in range(params.n_axles) if params.axle_unit[a] == i]
+    if i >= params.n_units or k >= len(axles):
+        raise ScenarioError(f"brake_factors: no wheel {key!r} on this vehicle")
+    return axles[k], 0 if side == "L" else 1
+
+
+# ---------------------------------------------------------------------------------------------
+# Running
+# ---------------------------------------------------------------------------------------------
+@dataclass
+class SimResult:
+    scenario: Scenario
+    columns: dict[str, np.ndarray]
+    summary: dict
+    error: Exception | None = None
+    events: list = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None
+
+
+def _brake_factors(sc: Scenario, params) -> np.ndarray:
+    p = sc.params
+    f = np.ones((params.n_axles, 2))
+    unit_of = params.axle_unit
+    mode = p["brake_on"]
+    if mode == "tractor":
+        f[unit_of != 0] = 0.0
+    elif mode == "trailers":
+        f[unit_of == 0] = 0.0
+    elif mode == "none":
+        f[:] = 0.0
+    if not p["trailer_brakes"]:
+        f[unit_of != 0] = 0.0
+    for key, val in (p.get("brake_factors") or {}).items():
+        a, s = wheel_key_index(params, key)
+        if not isinstance(val, (int, float)) or not 0.0 <= val <= 1.0:
+            raise ScenarioError(f"brake_factors.{key}: must be a number within 0..1, got {val!r}")
+        f[a, s] *= float(val)
+    return f
+
+
+def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None) -> SimResult:
+    """Run a scenario (one environment) for its full duration; returns the columns and a summary.
+
+    A non-finite state stops the run: the result keeps every row up to it and carries the error."""
+    p = sc.params
+    if p["model"] != "yaw-roll":
+        raise ScenarioError(f"model {p['model']!r} is not available yet (built: {', '.join(dyn.MODELS)})")
+    stop = p["stop_on_event"] if stop_on_event is None else stop_on_event
+    params = build_params(sc.vehicle, 1, mu=p["mu"], grade_rad=math.radians(p["grade_deg"]),
+                          camber_rad=math.radians(p["camber_deg"]))
+    route = route_from_spec(sc.route_spec, name=sc.name)
+    dt, nsub = float(p["dt"]), int(p["substeps"])
+    u_target = None if p["speed_kmh"] is None else p["speed_kmh"] / 3.6
+    u0 = (p["initial_speed_kmh"] / 3.6) if p["initial_speed_kmh"] is not None else (u_target or 0.0)
+    # place the front axle centre at the start of the route, heading along it
+    xy0, h0, _ = route.at(0.0)
+    x_front = params.axle[0, 0, dyn.params.A_X]
+    start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
+    state = dyn.initial_state(params, speed=u0, yaw=float(h0), x=start[0], y=start[1])
+    gains = DriverGains(preview_m=p["driver_preview_m"], lateral_gain=p["driver_lateral_gain"],
+                        heading_gain=p["driver_heading_gain"], speed_gain_per_s=p["speed_gain_per_s"])
+    driver = Driver(route, params, gains)
+    driver.reset(state)
+    law = make_trailer_steering(p["trailer_steering"], params, gain=p["trailer_steer_gain"]) \
+        if p["trailer_steering"] == "path-following" else make_trailer_steering("unsteered", params)
+    trail = PathHistory(1, ds=0.2, max_points=2048)
+    geo = dyn.geometry(state, params)
+    trail.reset(geo["hitch"][:, 0] if params.n_couplings else geo["cg"][:, 0], state.yaw[:, 0])
+    profile = BrakeProfile(float(p["brake_level"]), float(p["brake_ramp_s"]), _brake_factors(sc, params))
+    steer_units0 = [a for a in range(params.n_axles) if params.axle_unit[a] == 0 and params.axle[0, a, A_SMAX] > 0]
+    n_steps = int(round(p["duration_s"] / dt))
+    rows: list[dict] = []
+    brake_t0 = None
+    brake_s0 = None
+    cruise_ref = u_target
+    events: list = []
+    error = None
+    inputs = dyn.Inputs.zeros(params)
+    held = None
+
+    def record(st):
+        g = dyn.geometry(st, params)
+        if params.n_units > 1:
+            off = np.stack([trail.offset(g["rear"][:, i]) for i in range(1, params.n_units)], axis=1)
+        else:
+            off = np.zeros((1, 0))
+        cols = frame_columns(st, params, g, off)
+        cols["s_m"] = driver.last.s.copy() if driver.last is not None else np.zeros(1)
+        cols["lateral_error_m"] = driver.last.lateral.copy() if driver.last is not None else np.zeros(1)
+        cols["speed_kmh"] = st.vel[:, 0, 0] * 3.6
+        cols["brake_level"] = np.array([0.0 if brake_t0 is None else
+                                        float(p["brake_level"]) * min((st.t[0] - brake_t0) / max(p["brake_ramp_s"], 1e-9), 1.0)])
+        rows.append({k: float(v[0]) for k, v in cols.items()})
+        return g
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=n_steps, desc=f"{sc.name}", unit="step", leave=False)
+    driver.steer(state)
+    record(state)
+    try:
+        for n in range(n_steps):
+            t = float(state.t[0])
+            delta, proj = driver.steer(state)
+            s_front = float(proj.s[0])
+            if brake_t0 is None and p["brake_start_s"] is not None and t >= p["brake_start_s"] - 1e-9:
+                brake_t0, brake_s0 = t, s_front
+            if brake_t0 is None and p["brake_start_m"] is not None and s_front >= p["brake_start_m"]:
+                brake_t0, brake_s0 = t, s_front
+            if brake_t0 is not None and p["hold_steer_when_braking"]:
+                if held is None:
+                    held = state.steer[:, steer_units0[0]].copy()
+                delta = held
+            inputs.steer[:] = law(state, trail)
+            for a in steer_units0:
+                inputs.steer[:, a] = delta
+            if brake_t0 is not None:
+                inputs.drive[:] = 0.0
+                inputs.brake[:] = profile.torque(params, np.array([t - brake_t0]))
+            elif p["throttle_until_s"] is not None and t < p["throttle_until_s"]:
+                inputs.drive[:] = params.misc[:, dyn.params.M_MAXDRIVE] * float(p["throttle"])
+                inputs.brake[:] = 0.0
+            else:
+                if cruise_ref is None:
+                    cruise_ref = float(state.vel[0, 0, 0])
+                inputs.drive[:], inputs.brake[:] = driver.speed(state, cruise_ref)
+            state = dyn.step(state, inputs, params, dt, nsub)
+            g = record(state)
+            trail.append(g["hitch"][:, 0] if params.n_couplings else g["cg"][:, 0])
+            if bar is not None:
+                bar.update(1)
+            ev = []
+            if params.n_couplings and jackknife_flags(state, p["jackknife_deg"]).any():
+                ev.append("jackknife")
+            if rollover_flags(state, params).any():
+                ev.append("rollover")
+            for e in ev:
+                if e not in [x[0] for x in events]:
+                    events.append((e, float(state.t[0])))
+            if ev and stop:
+                break
+    except dyn.NonFiniteStateError as e:
+        error = e
+    finally:
+        if bar is not None:
+            bar.close()
+    columns = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    summary = summarise(sc, params, columns, events, brake_t0, brake_s0, error)
+    return SimResult(sc, columns, summary, error, events)
+
+
+def summarise(sc: Scenario, params, cols: dict, events, brake_t0, brake_s0, error) -> dict:
+    U, C = params.n_units, params.n_couplings
+    art = [float(np.max(np.abs(cols[f"articulation{j}_deg"]))) for j in range(C)]
+    off = [float(np.max(np.abs(cols[f"offtracking{i}_m"]))) for i in range(1, U)]
+    final_off = [float(cols[f"offtracking{i}_m"][-1]) for i in range(1, U)]
+    ltr_max = [float(np.max(np.abs(cols[f"ltr{i}"]))) for i in range(U)]
+    speed = cols["speed_kmh"]
+    stop_distance = None
+    stopped_at = None
+    if brake_t0 is not None:
+        stopped = np.nonzero((cols["t"] >= brake_t0) & (np.abs(speed) < 0.5))[0]
+        if stopped.size:
+            k = stopped[0]
+            stopped_at = float(cols["t"][k])
+            stop_distance = float(cols["s_m"][k] - brake_s0)
+    thr = sc.params["jackknife_deg"]
+    return {
+        "scenario": sc.name,
+        "vehicle": sc.vehicle.name,
+        "total_mass_kg": float(params.total_mass()[0]),
+        "duration_s": float(cols["t"][-1]),
+        "max_abs_articulation_deg": art,
+        "jackknife": any(e == "jackknife" for e, _ in events),
+        "jackknife_time_s": next((t for e, t in events if e == "jackknife"), None),
+        "jackknife_threshold_deg": thr,
+        "rollover": any(e == "rollover" for e, _ in events),
+        "max_offtracking_m": off,
+        "final_offtracking_m": final_off,
+        "max_abs_ltr": ltr_max,
+        "max_abs_lateral_error_m": float(np.max(np.abs(cols["lateral_error_m"]))),
+        "final_speed_kmh": float(speed[-1]),
+        "brake_start_s": brake_t0,
+        "stop_time_s": stopped_at,
+        "stop_distance_m": stop_distance,
+        "error": None if error is None else str(error),
+        "resolved": {"scenario": sc.resolved(), "vehicle": sc.vehicle.to_dict()},
+    }
+
+
+def write_csv(columns: dict[str, np.ndarray], path: str | os.PathLike) -> None:
+    names = list(columns)
+    data = np.column_stack([columns[k] for k in names])
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.6g")
