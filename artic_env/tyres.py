@@ -33,7 +33,7 @@ BRUSH = 0
 LINEAR = 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def tyre_force(model, sx, sy, fz, mu, cs, ca):
     """Tyre forces (F_x, F_y) in the wheel frame for theoretical slips (sx, sy)."""
     if fz <= 0.0:
@@ -56,7 +56,7 @@ def tyre_force(model, sx, sy, fz, mu, cs, ca):
     return fx, fy
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def wheel_slips(uw, vw, omega, radius, v_low):
     """Theoretical slips (sigma_x, sigma_y) with the low-speed regularised denominator."""
     wr = omega * radius

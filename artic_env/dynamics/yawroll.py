@@ -67,7 +67,7 @@ T_FX, T_FY, T_SLIP, T_ALPHA, T_FZQS = range(5)
 NT = 5
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _wheel_steer(steer, ax, A, dw):
     """Per-wheel steer angles (Ackermann where configured) from the mean steer of each axle."""
     for a in range(A):
@@ -83,7 +83,7 @@ def _wheel_steer(steer, ax, A, dw):
             dw[a, 1] = d
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _contact_velocities(vel, ax, axle_unit, A, dw, uw, vw):
     for a in range(A):
         i = axle_unit[a]
@@ -101,7 +101,7 @@ def _contact_velocities(vel, ax, axle_unit, A, dw, uw, vw):
             vw[a, s] = -sn * vx + c * vy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _tyres(model, uw, vw, omega, fz, mu, ax, A, vlow, fx, fy):
     for a in range(A):
         R = ax[a, A_R]
@@ -110,7 +110,7 @@ def _tyres(model, uw, vw, omega, fz, mu, ax, A, vlow, fx, fy):
             fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[a, s], mu[a, s], ax[a, A_CS], ax[a, A_CA])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _gen_force(i, k, d, c, s, un, cp, out):
     """Generalised force (F_x, F_y, N, M_roll) on unit i from a unit force along axis d of coupling
     k's force (expressed in the trailing unit's frame, acting on the trailing unit)."""
@@ -130,13 +130,13 @@ def _gen_force(i, k, d, c, s, un, cp, out):
     out[3] = -(cp[k, C_Z] - un[i, U_HRC]) * Fy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _matvec4(M, f, out):
     for r in range(4):
         out[r] = M[r, 0] * f[0] + M[r, 1] * f[1] + M[r, 2] * f[2] + M[r, 3] * f[3]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _solve_inplace(S, b, n):
     """Gaussian elimination with partial pivoting; b is overwritten with the solution."""
     for col in range(n):
@@ -168,7 +168,7 @@ def _solve_inplace(S, b, n):
         b[rr] = acc / S[rr, rr]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _accelerations(vel, yaw, roll, fx, fy, dw, un, ax, cp, uminv, misc, axle_unit, U, A, C,
                    acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b):
     """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
@@ -290,7 +290,7 @@ def _accelerations(vel, yaw, roll, fx, fy, dw, un, ax, cp, uminv, misc, axle_uni
                         acc[i, q] += l * e[i, k, d, q]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _project(vel, yaw, cp, C):
     """Trailing units' (u, v) from the coupling velocity constraints, front to back."""
     for j in range(C):
@@ -303,7 +303,7 @@ def _project(vel, yaw, cp, C):
         vel[j + 1, 1] = s * w0 + c * w1 - vel[j + 1, 2] * cp[j, C_XR]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, axle_unit, fcv, U, A, C,
                     qs, vrear):
     """Quasi-static normal loads per wheel (may be negative: lift-off)."""
@@ -339,7 +339,7 @@ def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, 
             vrear[i - 1] = alpha + beta * cp[i - 1, C_XR]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                 steer_cmd, drive, brake,
                 unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub):
@@ -456,7 +456,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
         t[n] += dt
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, axle_unit, fcv, model, out):
     """Continuous-time right-hand side for one environment (reference integration with scipy).
 
