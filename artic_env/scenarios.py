@@ -224,7 +224,7 @@ def frame_columns(state: dyn.State, params, geo: dict, offtracking: np.ndarray) 
         for s, S in enumerate("LR"):
             cols[f"{pre}{S}_fx"] = state.tyre[:, a, s, dyn.T_FX]
             cols[f"{pre}{S}_fy"] = state.tyre[:, a, s, dyn.T_FY]
-            cols[f"{pre}{S}_fz"] = state.fz[:, a, s]
+            cols[f"{pre}{S}_fz"] = state.tyre[:, a, s, dyn.T_FZ]
             cols[f"{pre}{S}_omega"] = state.omega[:, a, s]
             cols[f"{pre}{S}_slip"] = state.tyre[:, a, s, dyn.T_SLIP]
             cols[f"{pre}{S}_alpha_deg"] = np.degrees(state.tyre[:, a, s, dyn.T_ALPHA])

@@ -15,7 +15,7 @@ import numpy as np
 
 from .params import (A_HT, A_R, A_X, C_XF, C_XR, G, Params, U_XF, U_XR, build_params)
 from . import yawroll
-from .yawroll import NT, T_ALPHA, T_FX, T_FY, T_FZQS, T_SLIP
+from .yawroll import NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP
 
 MODELS = ("yaw-roll",)
 DEFAULT_DT = 0.05
@@ -40,7 +40,7 @@ class State:
     omega: np.ndarray  # (N, A, 2) wheel spin, rad/s (left, right)
     steer: np.ndarray  # (N, A) mean road-wheel steer angle of each axle, rad
     fz: np.ndarray  # (N, A, 2) normal load per wheel side, N
-    tyre: np.ndarray  # (N, A, 2, NT) last substep: Fx, Fy (wheel frame), slip, alpha, quasi-static Fz
+    tyre: np.ndarray  # (N, A, 2, NT) last substep: Fx, Fy (wheel frame), slip, alpha, quasi-static Fz, Fz used
     hitch: np.ndarray  # (N, C, 2) coupling force on the trailing unit, its frame, N
     acc: np.ndarray  # (N, U, 2) CG acceleration (a_x, a_y) in the body frame, m/s^2
 
@@ -100,6 +100,7 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
     st.vel[:, :, 0] = speed[:, None]
     st.omega[:] = (speed[:, None] / params.axle[:, :, A_R])[:, :, None]
     st.tyre[..., T_FZQS] = st.fz
+    st.tyre[..., T_FZ] = st.fz
     return st
 
 
@@ -194,4 +195,4 @@ def articulation(state: State) -> np.ndarray:
 
 __all__ = ["State", "Inputs", "Params", "build_params", "initial_state", "step", "static_loads", "geometry",
            "articulation", "unit_positions", "NonFiniteStateError", "DEFAULT_DT", "DEFAULT_SUBSTEPS", "MODELS",
-           "T_FX", "T_FY", "T_SLIP", "T_ALPHA", "T_FZQS", "G"]
+           "T_FX", "T_FY", "T_SLIP", "T_ALPHA", "T_FZQS", "T_FZ", "G"]

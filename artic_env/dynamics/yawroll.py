@@ -62,9 +62,10 @@ from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_
                      A_TBMAX, A_X, A_XS, C_KROLL, C_VERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE,
                      M_MAXDRIVE, M_TAUFZ, M_VLOW, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
 
-# tyre diagnostics stored per wheel
-T_FX, T_FY, T_SLIP, T_ALPHA, T_FZQS = range(5)
-NT = 5
+# tyre diagnostics stored per wheel (last substep): forces in the wheel frame, practical slip
+# (omega R - u)/max(|u|, v_low), slip angle, quasi-static and used normal load
+T_FX, T_FY, T_SLIP, T_ALPHA, T_FZQS, T_FZ = range(6)
+NT = 6
 
 
 @njit(cache=True, error_model="numpy")
@@ -369,6 +370,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     tmp4 = np.zeros(4)
     tmp4b = np.zeros(4)
     qs = np.zeros((A, 2))
+    fzu = np.zeros((A, 2))
     vrear = np.zeros(U)
     for n in range(N):
         un = unit[n]
@@ -436,6 +438,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                             U, A, C, qs, vrear)
             for a in range(A):
                 for s in range(2):
+                    fzu[a, s] = fz[n, a, s]
                     fz[n, a, s] += afz * (max(qs[a, s], 0.0) - fz[n, a, s])
         # diagnostics of the last substep
         for a in range(A):
@@ -447,6 +450,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                 tyre[n, a, s, T_SLIP] = (wr - uw[a, s]) / max(abs(uw[a, s]), vlow)
                 tyre[n, a, s, T_ALPHA] = math.atan2(vw[a, s], max(abs(uw[a, s]), vlow))
                 tyre[n, a, s, T_FZQS] = qs[a, s]
+                tyre[n, a, s, T_FZ] = fzu[a, s]
         for k in range(C):
             hitch[n, k, 0] = lam[k, 0]
             hitch[n, k, 1] = lam[k, 1]

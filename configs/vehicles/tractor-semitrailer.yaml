@@ -50,7 +50,7 @@ units:
     width_m: 2.5
     axles:
       - {x_m: 1.108, track_m: 2.05, tyre: steer, tyres_per_side: 1, steer_max_deg: 45, steer_rate_max_dps: 25,
-         ackermann: true, brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 500000, roll_centre_height_m: 0.55}
+         ackermann: true, brake_torque_max_Nm: 28000, roll_stiffness_Nm_per_rad: 500000, roll_centre_height_m: 0.55}
       - {x_m: -2.492, track_m: 1.83, tyre: drive, tyres_per_side: 2, driven: true, brake_torque_max_Nm: 30000,
          roll_stiffness_Nm_per_rad: 1500000, roll_centre_height_m: 0.8}
   - name: semitrailer
