@@ -75,7 +75,16 @@ class PathHistory:
         abj = ab[rows, j]
         rel = pts - proj[rows, j]
         left = np.sign(abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]) * np.sqrt(d2[rows, j])
-        heading = np.arctan2(abj[:, 1], abj[:, 0])
+        # heading blended between neighbouring chords so that it varies smoothly along the trail
+        hj = np.arctan2(abj[:, 1], abj[:, 0])
+        jm = np.clip(j - 1, 0, None)
+        jp = np.maximum(np.minimum(j + 1, self.count - 2), 0)
+        hm = np.arctan2(ab[rows, jm, 1], ab[rows, jm, 0])
+        hp = np.arctan2(ab[rows, jp, 1], ab[rows, jp, 0])
+        tj = t[rows, j]
+        dh_m = (hj - hm + np.pi) % (2 * np.pi) - np.pi
+        dh_p = (hp - hj + np.pi) % (2 * np.pi) - np.pi
+        heading = hj + np.where(tj < 0.5, (tj - 0.5) * dh_m, (tj - 0.5) * dh_p)
         j0 = np.clip(j - look, 0, None)
         j1 = np.maximum(np.minimum(j + look, self.count - 2), 0)
         h0 = np.arctan2(ab[rows, j0, 1], ab[rows, j0, 0])

@@ -11,9 +11,12 @@ point along the recorded hitch-0 path at the follow point, turned towards it by 
     r_i* = (v_h - v_F) / L_F                     (rigid body: v(x) = v_h - r (x_h - x))
     delta_a = atan((v_h - r_i* (x_h - x_a)) / u_h)   for every steerable axle a of the unit,
 
-the kinematic (no tyre slip) steer angle that makes the unit yaw at r_i*; each angle is clipped to
+the kinematic (no tyre slip) steer angle that makes the unit yaw at r_i*. As in the seed, the hitch
+velocity is taken from the leading unit assuming no sideslip at its fixed axles (v_h = r (x_c - x_0),
+x_0 the centre of those axles; the measured velocity where the leading unit has none); this is what
+leaves the seed's small steady error, and it keeps the loop free of the fast tyre-slip feedback
+through the coupling. Each angle is clipped to
 its axle's limit (33.5 deg for dollies and B-trailers, 16.7/16.7/23.5 deg for A-trailers in seed 001).
-As in the seed, tyre slip is not modelled in the law, which is what leaves a small steady error.
 """
 from __future__ import annotations
 
@@ -54,6 +57,11 @@ class PathFollowing:
         self.min_speed = min_speed
         self.axles = trailer_axles(params)
         self.units = sorted({int(params.axle_unit[a]) for a in self.axles})
+        # no-slip point of each unit: the centre of its fixed (non-steerable) axles, if it has any
+        self.noslip = []
+        for i in range(params.n_units):
+            fixed = [a for a in range(params.n_axles) if params.axle_unit[a] == i and params.axle[0, a, A_SMAX] == 0]
+            self.noslip.append(params.axle[:, fixed, A_X].mean(axis=1) if fixed else None)
 
     def __call__(self, state: State, trail: PathHistory) -> np.ndarray:
         p = self.params
@@ -67,7 +75,10 @@ class PathFollowing:
             G = state.yaw[:, j] - state.yaw[:, i]
             c, s = np.cos(G), np.sin(G)
             w0 = state.vel[:, j, 0]
-            w1 = state.vel[:, j, 1] + state.vel[:, j, 2] * p.coup[:, j, C_XF]
+            if self.noslip[j] is not None:  # seed 001: zero sideslip at the leading unit's fixed axles
+                w1 = state.vel[:, j, 2] * (p.coup[:, j, C_XF] - self.noslip[j])
+            else:
+                w1 = state.vel[:, j, 1] + state.vel[:, j, 2] * p.coup[:, j, C_XF]
             uh = c * w0 - s * w1
             vh = s * w0 + c * w1
             uh_s = np.where(np.abs(uh) < self.min_speed, np.where(uh < 0, -self.min_speed, self.min_speed), uh)

@@ -16,7 +16,7 @@ params:
   driver_preview_m: 0.0          # preview distance of the driver (seed 001: 0 m)
   driver_lateral_gain: 1.0       # k_e of the driver's lateral error term, 1/s
   driver_heading_gain: 1.0       # k_psi of the driver's heading term
-  speed_gain_per_s: 1.0          # speed controller, (m/s^2) per (m/s)
+  speed_gain_per_s: 3.0          # speed controller, (m/s^2) per (m/s)
   hold_steer_when_braking: false # true: the driver stops steering when the brakes go on
   brake_start_s: null            # pedal straight to the brakes at this time, s ...
   brake_start_m: null            # ... or when the front axle passes this distance along the route, m
