@@ -327,10 +327,18 @@ def _validate_vehicle(v: Vehicle) -> None:
         raise _err(p, "couplings", f"{len(v.units)} units need {len(v.units) - 1} couplings, got {len(v.couplings)}")
     if not any(a.driven for a in v.units[0].axles):
         raise _err(p, "units[0].axles", "the lead unit needs at least one driven axle")
+    for j, c in enumerate(v.couplings):
+        w = f"couplings[{j}]"
+        if c.front_x_m > 0.0:
+            raise _err(p, f"{w}.front_x_m", "the coupling must be behind the leading unit's CG (x <= 0)")
+        if c.rear_x_m < 0.0:
+            raise _err(p, f"{w}.rear_x_m", "the coupling must be ahead of the trailing unit's CG (x >= 0)")
+        if c.kind == "fifth-wheel" and c.roll_stiffness_Nm_per_rad <= 0:
+            raise _err(p, f"{w}.roll_stiffness_Nm_per_rad", "a fifth wheel couples roll: give its roll stiffness (> 0)")
+        if c.kind != "fifth-wheel" and c.roll_stiffness_Nm_per_rad > 0:
+            raise _err(p, f"{w}.roll_stiffness_Nm_per_rad", f"a {c.kind} does not couple roll: leave it 0")
     for i, u in enumerate(v.units):
         w = f"units[{i}]"
-        if i > 0 and not any(a.brake_torque_max_Nm > 0 for a in u.axles) and False:
-            pass
         if u.front_x_m < max(a.x_m for a in u.axles):
             raise _err(p, f"{w}.front_x_m", "the front end must be ahead of every axle")
         # supports: axles plus the load-carrying front coupling
@@ -344,22 +352,8 @@ def _validate_vehicle(v: Vehicle) -> None:
                                       "from the CG, which must lie between them")
         elif abs(lo) > 1.0:
             raise _err(p, f"{w}", f"CG {abs(lo):.2f} m from the unit's only support: it would tip over")
-        if i == 0 and any(a.steerable for a in u.axles) is False:
+        if i == 0 and not any(a.steerable for a in u.axles):
             raise _err(p, f"{w}.axles", "the lead unit needs a steerable axle")
-    for j, c in enumerate(v.couplings):
-        w = f"couplings[{j}]"
-        if c.front_x_m > 0.0:
-            raise _err(p, f"{w}.front_x_m", "the coupling must be behind the leading unit's CG (x <= 0)")
-        if c.rear_x_m < 0.0:
-            raise _err(p, f"{w}.rear_x_m", "the coupling must be ahead of the trailing unit's CG (x >= 0)")
-        if c.kind == "fifth-wheel" and c.roll_stiffness_Nm_per_rad <= 0:
-            raise _err(p, f"{w}.roll_stiffness_Nm_per_rad", "a fifth wheel couples roll: give its roll stiffness (> 0)")
-        if c.kind != "fifth-wheel" and c.roll_stiffness_Nm_per_rad > 0:
-            raise _err(p, f"{w}.roll_stiffness_Nm_per_rad", f"a {c.kind} does not couple roll: leave it 0")
-        trailing = v.units[j + 1]
-        if not c.carries_load and len(axle_groups(trailing)) < 2 and len(trailing.axles) > 0:
-            # a drawbar unit stands on its own axles: fine with one group if the CG is over it
-            pass
 
 
 def vehicle_from_dict(data: Mapping[str, Any], path: str = "<dict>") -> Vehicle:
