@@ -132,18 +132,15 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
     return s
 
 
-_QUANTITIES = {"pos": "tractor position", "yaw": "yaw angle", "roll": "roll angle", "vel": "unit velocity",
-               "omega": "wheel speed", "fz": "normal load", "tyre": "tyre force", "hitch": "coupling force"}
+_QUANTITIES = ("tractor position", "yaw or roll angle", "unit velocity", "wheel speed", "normal load or tyre force",
+               "coupling force")
 
 
 def check_finite(s: State, before: State | None = None) -> None:
-    for name, label in _QUANTITIES.items():
-        arr = getattr(s, name)
-        bad = ~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
-        if bad.any():
-            n = int(np.argmax(bad))
-            t = float(before.t[n]) if before is not None else float(s.t[n])
-            raise NonFiniteStateError(n, t, label)
+    n, q = yawroll.first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
+    if n >= 0:
+        t = float(before.t[n]) if before is not None else float(s.t[n])
+        raise NonFiniteStateError(int(n), t, _QUANTITIES[q])
 
 
 # ---------------------------------------------------------------------------------------------

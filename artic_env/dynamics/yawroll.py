@@ -421,7 +421,15 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                         else:
                             om_new = 0.0
                     omega[n, a, s] = om_new
-            _tyres(model, uw, vw, omega[n], fz[n], mu[n], ax, A, vlow, fx, fy)
+                    # forces at the new wheel speed: linearised for small changes, else evaluated
+                    dom = om_new - om
+                    if abs(dom) <= 0.02:
+                        fx[a, s] += (fx1[a, s] - fx[a, s]) * (dom / 0.01)
+                        fy[a, s] += (fy1[a, s] - fy[a, s]) * (dom / 0.01)
+                    else:
+                        sx, sy = wheel_slips(uw[a, s], vw[a, s], om_new, R, vlow)
+                        fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
+                                                        ax[a, A_CA])
             _accelerations(vel[n], yaw[n], roll[n], fx, fy, dw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
                            acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b)
             for i in range(U):
@@ -524,3 +532,23 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
             sg = 1.0 if omega[a, s] > 0 else (-1.0 if omega[a, s] < 0 else 0.0)
             out[ow + 2 * a + s] = (td * ax[a, A_DRIVE] - tb * sg - R * fx[a, s]) / ax[a, A_IW]
             out[ow + 2 * A + 2 * a + s] = (max(qs[a, s], 0.0) - fz[a, s]) / ms[M_TAUFZ]
+
+
+@njit(cache=True, error_model="numpy")
+def first_non_finite(pos, yaw, roll, vel, omega, fz, tyre, hitch):
+    """(env, quantity code) of the first non-finite entry, or (-1, -1)."""
+    N = pos.shape[0]
+    for n in range(N):
+        if not np.isfinite(pos[n]).all():
+            return n, 0
+        if not (np.isfinite(yaw[n]).all() and np.isfinite(roll[n]).all()):
+            return n, 1
+        if not np.isfinite(vel[n]).all():
+            return n, 2
+        if not np.isfinite(omega[n]).all():
+            return n, 3
+        if not (np.isfinite(fz[n]).all() and np.isfinite(tyre[n]).all()):
+            return n, 4
+        if not np.isfinite(hitch[n]).all():
+            return n, 5
+    return -1, -1
