@@ -27,6 +27,7 @@ class PathHistory:
         self.K = max_points
         self.buf = np.zeros((n_envs, max_points, 2))
         self.count = np.zeros(n_envs, dtype=np.int64)
+        self.hints: dict = {}  # tracked points' closest-segment indices (see ``tracked``)
 
     def reset(self, xy: np.ndarray, heading: np.ndarray, back_m: float = 60.0, mask=None) -> None:
         """Start the trails at ``xy`` with a straight lead-in of ``back_m`` behind it along ``heading``
@@ -53,49 +54,75 @@ class PathHistory:
             h = self.K // 2
             self.buf[full, : self.K - h] = self.buf[full, h:]
             self.count[full] -= h
+            for hint in self.hints.values():
+                hint[full] = np.maximum(hint[full] - h, 0)
         idx = self.count[move]
         self.buf[rows[move], idx] = xy[move]
         self.count[move] += 1
 
-    def closest(self, pts: np.ndarray, look: int = 10):
+    def closest(self, pts: np.ndarray, hint: np.ndarray | None = None, back: int = 15, ahead: int = 15,
+                look: int = 10, rows: np.ndarray | None = None):
         """For points (N, 2): signed distance from the trail (positive left of its direction), the
-        trail heading at the closest point, and the turn direction there (+1 left, -1 right; +1 on a
-        straight)."""
-        N, K = self.buf.shape[:2]
-        a = self.buf[:, :-1]
-        ab = self.buf[:, 1:] - a
-        valid = np.arange(K - 1)[None, :] < (self.count[:, None] - 1)
+        trail heading at the closest point (blended between neighbouring chords), the turn direction
+        there (+1 left, -1 right; +1 on a straight) and the closest segment index (a hint for the next
+        call, which then searches only hint-back .. hint+ahead). ``rows`` restricts the query to
+        those environments (``pts`` and ``hint`` then have one row per entry)."""
+        K = self.buf.shape[1]
+        buf = self.buf if rows is None else self.buf[rows]
+        count = self.count if rows is None else self.count[rows]
+        N = buf.shape[0]
+        rows = np.arange(N)
+        if hint is None:
+            cand = np.broadcast_to(np.arange(K - 1), (N, K - 1))
+        else:
+            cand = np.clip(np.asarray(hint)[:, None] + np.arange(-back, ahead)[None, :], 0, K - 2)
+        a = buf[rows[:, None], cand]
+        ab = buf[rows[:, None], cand + 1] - a
+        valid = cand < (count[:, None] - 1)
         L2 = np.maximum((ab ** 2).sum(-1), 1e-12)
         t = np.clip(((pts[:, None, :] - a) * ab).sum(-1) / L2, 0.0, 1.0)
         proj = a + t[..., None] * ab
         d2 = ((pts[:, None, :] - proj) ** 2).sum(-1)
         d2 = np.where(valid, d2, np.inf)
-        j = np.argmin(d2, axis=1)
-        rows = np.arange(N)
-        abj = ab[rows, j]
-        rel = pts - proj[rows, j]
-        left = np.sign(abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]) * np.sqrt(d2[rows, j])
-        # heading blended between neighbouring chords so that it varies smoothly along the trail
-        hj = np.arctan2(abj[:, 1], abj[:, 0])
-        jm = np.clip(j - 1, 0, None)
-        jp = np.maximum(np.minimum(j + 1, self.count - 2), 0)
-        hm = np.arctan2(ab[rows, jm, 1], ab[rows, jm, 0])
-        hp = np.arctan2(ab[rows, jp, 1], ab[rows, jp, 0])
-        tj = t[rows, j]
-        dh_m = (hj - hm + np.pi) % (2 * np.pi) - np.pi
-        dh_p = (hp - hj + np.pi) % (2 * np.pi) - np.pi
-        heading = hj + np.where(tj < 0.5, (tj - 0.5) * dh_m, (tj - 0.5) * dh_p)
-        j0 = np.clip(j - look, 0, None)
-        j1 = np.maximum(np.minimum(j + look, self.count - 2), 0)
-        h0 = np.arctan2(ab[rows, j0, 1], ab[rows, j0, 0])
-        h1 = np.arctan2(ab[rows, j1, 1], ab[rows, j1, 0])
-        dh = (h1 - h0 + np.pi) % (2 * np.pi) - np.pi
-        turn = np.where(np.abs(dh) > 1e-3, np.sign(dh), 1.0)
-        return left, heading, turn
+        jj = np.argmin(d2, axis=1)
+        j = cand[rows, jj]
+        abj = ab[rows, jj]
+        rel = pts - proj[rows, jj]
+        left = np.sign(abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]) * np.sqrt(d2[rows, jj])
+        seg = buf[:, 1:] - buf[:, :-1]
 
-    def offset(self, pts: np.ndarray, look: int = 10) -> np.ndarray:
+        def hdg(k):
+            k = np.clip(k, 0, np.maximum(count - 2, 0))
+            return np.arctan2(seg[rows, k, 1], seg[rows, k, 0])
+
+        hj = hdg(j)
+        tj = t[rows, jj]
+        dh_m = (hj - hdg(j - 1) + np.pi) % (2 * np.pi) - np.pi
+        dh_p = (hdg(j + 1) - hj + np.pi) % (2 * np.pi) - np.pi
+        heading = hj + np.where(tj < 0.5, (tj - 0.5) * dh_m, (tj - 0.5) * dh_p)
+        dh = (hdg(j + look) - hdg(j - look) + np.pi) % (2 * np.pi) - np.pi
+        turn = np.where(np.abs(dh) > 1e-3, np.sign(dh), 1.0)
+        return left, heading, turn, j
+
+    def tracked(self, key, pts: np.ndarray, reset: np.ndarray | None = None):
+        """``closest`` for a point that moves along the trail, remembering its hint under ``key``:
+        a whole-trail search the first time and for the environments in ``reset``, a short window
+        otherwise (the cost of a step does not grow with the trail)."""
+        h = self.hints.get(key)
+        if h is None:
+            out = self.closest(pts)
+            self.hints[key] = out[3].copy()
+            return out
+        if reset is not None and np.any(reset):
+            r = np.nonzero(reset)[0]
+            h[r] = self.closest(pts[r], rows=r)[3]
+        out = self.closest(pts, h)
+        self.hints[key] = out[3].copy()
+        return out
+
+    def offset(self, pts: np.ndarray, hint: np.ndarray | None = None) -> np.ndarray:
         """Signed distance of ``pts`` (N, 2) from the trail, positive towards the inside of the turn."""
-        left, _, turn = self.closest(pts, look)
+        left, _, turn, _ = self.closest(pts, hint)
         return left * turn
 
 

@@ -177,3 +177,98 @@ def route_from_spec(spec: Any, name: str = "") -> Route:
         start = spec.get("start_xy_m", (0.0, 0.0))
         return Route(spec["segments"], start=start, heading=math.radians(spec.get("heading_deg", 0.0)), name=name)
     return Route(spec, name=name)
+
+
+class RouteBatch:
+    """One route per environment, stored as equally long polylines (N, K) so that projection, look-up
+    and replacement are vectorised. Build from Route objects; ``set(i, route)`` swaps one row."""
+
+    def __init__(self, routes: Sequence[Route], capacity: int | None = None):
+        K = max(r.xy.shape[0] for r in routes)
+        self.K = int(capacity or K)
+        N = len(routes)
+        self.xy = np.zeros((N, self.K, 2))
+        self.s = np.zeros((N, self.K))
+        self.heading = np.zeros((N, self.K))
+        self.curvature = np.zeros((N, self.K))
+        self.length = np.zeros(N)
+        self.routes = [None] * N
+        for i, r in enumerate(routes):
+            self.set(i, r)
+
+    @property
+    def n(self) -> int:
+        return self.xy.shape[0]
+
+    def set(self, i: int, route: Route) -> None:
+        k = route.xy.shape[0]
+        if k > self.K:
+            raise RouteError(f"route {route.name!r} has {k} samples, more than this batch's capacity {self.K}")
+        self.xy[i, :k] = route.xy
+        self.s[i, :k] = route.s
+        self.heading[i, :k] = route.heading
+        self.curvature[i, :k] = route.curvature
+        if k < self.K:  # pad by continuing the tail straight, keeping samples distinct
+            extra = np.arange(1, self.K - k + 1) * route.ds
+            h = route.heading[-1]
+            self.xy[i, k:] = route.xy[-1] + extra[:, None] * np.array([math.cos(h), math.sin(h)])
+            self.s[i, k:] = route.s[-1] + extra
+            self.heading[i, k:] = h
+            self.curvature[i, k:] = 0.0
+        self.length[i] = route.length
+        self.routes[i] = route
+
+    def project(self, pts: np.ndarray, hint: np.ndarray | None = None, back: int = 8, ahead: int = 40) -> Projection:
+        """Project one point per environment (N, 2). With ``hint`` only segments hint-back .. hint+ahead
+        are searched (the point moved little since the hint); without it the whole route."""
+        pts = np.asarray(pts, dtype=float)
+        N = pts.shape[0]
+        K = self.K - 1
+        if hint is None:
+            cand = np.broadcast_to(np.arange(K), (N, K))
+        else:
+            cand = np.clip(np.asarray(hint, np.int64)[:, None] + np.arange(-back, ahead)[None, :], 0, K - 1)
+        rows = np.arange(N)[:, None]
+        a = self.xy[rows, cand]
+        b = self.xy[rows, cand + 1]
+        ab = b - a
+        L2 = np.maximum((ab ** 2).sum(-1), 1e-12)
+        t = np.clip(((pts[:, None, :] - a) * ab).sum(-1) / L2, 0.0, 1.0)
+        proj = a + t[..., None] * ab
+        d2 = ((pts[:, None, :] - proj) ** 2).sum(-1)
+        j = np.argmin(d2, axis=1)
+        r = np.arange(N)
+        seg = cand[r, j]
+        tt = t[r, j]
+        abj = ab[r, j]
+        rel = pts - proj[r, j]
+        cross = abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]
+        lat = np.sign(cross) * np.sqrt(d2[r, j])
+        s = self.s[r, seg] + tt * (self.s[r, seg + 1] - self.s[r, seg])
+        hd = self.heading[r, seg] + tt * (self.heading[r, seg + 1] - self.heading[r, seg])
+        return Projection(s, lat, hd, self.curvature[r, seg + 1], seg)
+
+    def curvature_at(self, s: np.ndarray) -> np.ndarray:
+        """Curvature at distances ``s`` (N, M) along each environment's route."""
+        s = np.asarray(s, float)
+        N, M = s.shape
+        big = self.s[:, -1].max() + 1.0
+        flat = (self.s + big * np.arange(N)[:, None]).ravel()
+        q = (np.clip(s, 0, self.s[:, -1:]) + big * np.arange(N)[:, None]).ravel()
+        idx = np.clip(np.searchsorted(flat, q), 1, flat.size - 1)
+        return self.curvature.ravel()[idx].reshape(N, M)
+
+    def at(self, s: np.ndarray):
+        """Position (N, 2) and heading (N,) at distance ``s`` (N,) along each route."""
+        s = np.asarray(s, float)
+        N = s.shape[0]
+        big = self.s[:, -1].max() + 1.0
+        flat = (self.s + big * np.arange(N)[:, None]).ravel()
+        q = np.clip(s, 0, self.s[:, -1]) + big * np.arange(N)
+        idx = np.clip(np.searchsorted(flat, q), 1, flat.size - 1)
+        i0 = idx - 1
+        s0, s1 = flat[i0], flat[idx]
+        w = np.clip((q - s0) / np.maximum(s1 - s0, 1e-12), 0, 1)
+        xy = self.xy.reshape(-1, 2)
+        hd = self.heading.ravel()
+        return xy[i0] + w[:, None] * (xy[idx] - xy[i0]), hd[i0] + w * (hd[idx] - hd[i0])

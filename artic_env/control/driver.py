@@ -24,7 +24,7 @@ import numpy as np
 
 from ..dynamics import State, geometry, static_loads
 from ..dynamics.params import A_R, A_TBMAX, A_X, G, Params
-from ..roads import Route
+from ..roads import Route, RouteBatch
 
 
 def _wrap(a):
@@ -41,27 +41,31 @@ class DriverGains:
 
 
 class Driver:
-    """Route-following steering and speed holding for N environments on one route."""
+    """Route-following steering and speed holding for N environments, each on its own route (a
+    RouteBatch; a single Route is used for every environment)."""
 
-    def __init__(self, route: Route, params: Params, gains: DriverGains | None = None):
+    def __init__(self, route: Route | RouteBatch, params: Params, gains: DriverGains | None = None):
+        if isinstance(route, Route):
+            route = RouteBatch([route] * params.n_envs)
         self.route = route
         self.params = params
         self.gains = gains or DriverGains()
         self.hint = None
         self.mass = params.total_mass()
         self.static_fz = static_loads(params)
-        self.driven_R = params.axle[:, 0, A_R]
         drive_axles = [k for k, (_, _, a) in enumerate(params.vehicle.axle_list) if a.driven]
         self.drive_R = params.axle[:, drive_axles[0], A_R]
         self.last = None
 
     def reset(self, state: State, mask=None) -> None:
+        """Locate the preview point on the route (whole-route search) for the environments in ``mask``."""
         pts = self._preview_point(state)
         proj = self.route.project(pts)
         if self.hint is None or mask is None:
             self.hint = proj.index
         else:
             self.hint = np.where(mask, proj.index, self.hint)
+        self.last = proj
 
     def _front_axle(self, state: State):
         geo = geometry(state, self.params)

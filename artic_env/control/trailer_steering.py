@@ -85,7 +85,7 @@ class PathFollowing:
             xh = p.coup[:, j, C_XR]
             xF = p.unit[:, i, U_XR]
             LF = xh - xF
-            left, theta, _ = trail.closest(geo["rear"][:, i])
+            left, theta, _, _ = trail.closest(geo["rear"][:, i])
             chi = _wrap(theta - state.yaw[:, i]) - np.arctan(self.gain * left)
             vF = uh_s * np.tan(np.clip(chi, -1.2, 1.2))
             r_star = (vh - vF) / LF
