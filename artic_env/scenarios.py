@@ -155,8 +155,9 @@ def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] 
             raise ScenarioError(f"{where}: {k}: must be > 0, got {params[k]}")
     if not (isinstance(params["substeps"], int) and params["substeps"] >= 1):
         raise ScenarioError(f"{where}: substeps: must be an integer >= 1, got {params['substeps']!r}")
-    if not 0.05 <= params["mu"] <= 1.5:
-        raise ScenarioError(f"{where}: mu: must be within 0.05..1.5, got {params['mu']}")
+    for k in ("mu", "mu_right"):
+        if params[k] is not None and not (isinstance(params[k], (int, float)) and 0.05 <= params[k] <= 1.5):
+            raise ScenarioError(f"{where}: {k}: must be a number within 0.05..1.5, got {params[k]!r}")
     used: set = set()
     route = _substitute(copy.deepcopy(data["route"]), params, used, where)
     unused = set(own) - set(base) - used
@@ -295,7 +296,10 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
     if p["model"] != "yaw-roll":
         raise ScenarioError(f"model {p['model']!r} is not available yet (built: {', '.join(dyn.MODELS)})")
     stop = p["stop_on_event"] if stop_on_event is None else stop_on_event
-    params = build_params(sc.vehicle, 1, mu=p["mu"], grade_rad=math.radians(p["grade_deg"]),
+    mu = np.full((1, sc.vehicle.n_axles, 2), float(p["mu"]))
+    if p["mu_right"] is not None:
+        mu[:, :, 1] = float(p["mu_right"])
+    params = build_params(sc.vehicle, 1, mu=mu, grade_rad=math.radians(p["grade_deg"]),
                           camber_rad=math.radians(p["camber_deg"]))
     route = route_from_spec(sc.route_spec, name=sc.name)
     dt, nsub = float(p["dt"]), int(p["substeps"])

@@ -277,3 +277,19 @@ def test_step_is_pure():
     step(s, Inputs.zeros(p), p)
     for name in ("pos", "vel", "omega", "fz", "t"):
         np.testing.assert_array_equal(getattr(s, name), getattr(before, name))
+
+
+def test_split_mu_braking_yaws_towards_the_high_friction_side():
+    """More braking force on the left (high mu) side gives a yaw moment to the left."""
+    v = load_vehicle("tractor-semitrailer")
+    mu = np.full((1, v.n_axles, 2), 0.8)
+    mu[:, :, 1] = 0.2
+    p = build_params(v, 1, mu=mu)
+    s = initial_state(p, speed=20.0)
+    i = Inputs.zeros(p)
+    i.brake[:] = 12000.0
+    s = run(s, i, p, 1.5)
+    assert s.vel[0, 0, 2] > 0.02 and s.yaw[0, 0] > 0.01
+    mirrored = build_params(v, 1, mu=mu[:, :, ::-1].copy())
+    s2 = run(initial_state(mirrored, speed=20.0), i, mirrored, 1.5)
+    assert s2.yaw[0, 0] == pytest.approx(-s.yaw[0, 0], rel=1e-6)

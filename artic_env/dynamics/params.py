@@ -89,12 +89,7 @@ class Params:
     def with_mu(self, mu) -> "Params":
         """A copy with road friction ``mu``: scalar, (N,), (N, A) or (N, A, 2)."""
         p = self.copy()
-        m = np.asarray(mu, dtype=float)
-        if m.ndim == 1:
-            m = m[:, None, None]
-        elif m.ndim == 2:
-            m = m[:, :, None]
-        p.mu[:] = np.broadcast_to(m, p.mu.shape)
+        p.mu[:] = _mu_array(mu, p.mu.shape)
         _check_mu(p.mu)
         return p
 
@@ -211,14 +206,19 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
     fcv = np.array([0] + [1 if c.carries_load else 0 for c in v0.couplings], dtype=np.int64)
     p = Params(v0, np.stack(units), np.stack(axles), np.stack(coups), np.zeros((N, v0.n_axles, 2)), misc,
                np.stack(uminvs), np.stack(usups), axle_unit, fcv, TYRE_MODELS[v0.tyre_model], list(vehicles))
+    p.mu[:] = _mu_array(mu, p.mu.shape)
+    _check_mu(p.mu)
+    return p
+
+
+def _mu_array(mu, shape) -> np.ndarray:
+    """Friction as (N, A, 2) from a scalar, (N,), (N, A) or (N, A, 2)."""
     m = np.asarray(mu, dtype=float)
     if m.ndim == 1:
         m = m[:, None, None]
     elif m.ndim == 2:
         m = m[:, :, None]
-    p.mu[:] = np.broadcast_to(m, p.mu.shape)
-    _check_mu(p.mu)
-    return p
+    return np.broadcast_to(m, shape)
 
 
 def _topology(v: Vehicle):

@@ -4,6 +4,7 @@ params:
   vehicle: tractor-semitrailer   # built-in name (configs/vehicles/) or a YAML path
   model: yaw-roll                # dynamics model
   mu: 0.8                        # road friction under every wheel (0.1 .. 0.9 in the seeds)
+  mu_right: null                 # split-mu: friction under the right-hand wheels (null: mu)
   dt: 0.05                       # control and output step, s (20 Hz rows)
   substeps: 10                   # integrator substeps per dt
   duration_s: 20.0               # the run always lasts this long unless stop_on_event
