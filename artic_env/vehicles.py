@@ -65,6 +65,17 @@ class Axle:
 
 
 @dataclass(frozen=True)
+class Unladen:
+    """The unit without its payload (same CG x position; the payload is assumed centred there)."""
+
+    mass_kg: float
+    sprung_mass_kg: float
+    yaw_inertia_kgm2: float
+    roll_inertia_kgm2: float
+    cg_height_m: float
+
+
+@dataclass(frozen=True)
 class Unit:
     name: str
     kind: str
@@ -80,6 +91,7 @@ class Unit:
     rear_x_m: float  # rear end of the body (the follow point), from the CG (<= 0)
     width_m: float
     axles: tuple[Axle, ...]
+    unladen: Unladen | None = None  # optional: the unit without payload, for load randomisation
 
     @property
     def roll_stiffness_Nm_per_rad(self) -> float:
@@ -134,6 +146,30 @@ class Vehicle:
     def steerable_axles(self) -> list[int]:
         """Global indices of steerable axles."""
         return [g for g, (_, _, a) in enumerate(self.axle_list) if a.steerable]
+
+    def with_load(self, fraction: float) -> "Vehicle":
+        """The combination with each unit that has ``unladen`` data carrying ``fraction`` (0 = empty,
+        1 = as described) of its payload. Masses and inertias interpolate linearly (a payload of uniform
+        density scaled in mass); the CG height is the mass-weighted mean of the empty unit's and the
+        payload's."""
+        if not 0.0 <= fraction <= 1.0:
+            raise ValueError(f"load fraction must be within 0..1, got {fraction}")
+        units = []
+        for u in self.units:
+            e = u.unladen
+            if e is None or fraction == 1.0:
+                units.append(u)
+                continue
+            mp = u.mass_kg - e.mass_kg
+            hp = (u.mass_kg * u.cg_height_m - e.mass_kg * e.cg_height_m) / mp if mp > 0 else u.cg_height_m
+            m = e.mass_kg + fraction * mp
+            lerp = lambda a, b: a + fraction * (b - a)  # noqa: E731
+            units.append(dataclasses.replace(
+                u, mass_kg=m, sprung_mass_kg=lerp(e.sprung_mass_kg, u.sprung_mass_kg),
+                yaw_inertia_kgm2=lerp(e.yaw_inertia_kgm2, u.yaw_inertia_kgm2),
+                roll_inertia_kgm2=lerp(e.roll_inertia_kgm2, u.roll_inertia_kgm2),
+                cg_height_m=(e.mass_kg * e.cg_height_m + fraction * mp * hp) / m))
+        return dataclasses.replace(self, units=tuple(units))
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
@@ -272,6 +308,19 @@ def _parse_unit(d: Mapping, path: str, where: str, tyres: Mapping[str, Tyre]) ->
         raise _err(path, f"{where}.axles", f"axles must be listed front to rear (x_m strictly decreasing), got {xs}")
     front = _num(d, "front_x_m", path, where, lo=0.0, hi=30.0)
     rear = _num(d, "rear_x_m", path, where, lo=-30.0, hi=0.0)
+    unladen = None
+    if d.get("unladen") is not None:
+        w = f"{where}.unladen"
+        ud = d["unladen"]
+        _check_keys(ud, Unladen, path, w)
+        unladen = Unladen(
+            mass_kg=_num(ud, "mass_kg", path, w, lo=0.0, lo_open=True, hi=mass),
+            sprung_mass_kg=_num(ud, "sprung_mass_kg", path, w, lo=0.0, hi=sprung),
+            yaw_inertia_kgm2=_num(ud, "yaw_inertia_kgm2", path, w, lo=0.0, lo_open=True, hi=1e8),
+            roll_inertia_kgm2=_num(ud, "roll_inertia_kgm2", path, w, lo=0.0, lo_open=True, hi=1e8),
+            cg_height_m=_num(ud, "cg_height_m", path, w, lo=hrc, lo_open=True, hi=5.0))
+        if unladen.sprung_mass_kg > unladen.mass_kg:
+            raise _err(path, f"{w}.sprung_mass_kg", "exceeds the unladen mass")
     return Unit(
         name=_str(d, "name", path, where),
         kind=_str(d, "kind", path, where, UNIT_KINDS),
@@ -287,6 +336,7 @@ def _parse_unit(d: Mapping, path: str, where: str, tyres: Mapping[str, Tyre]) ->
         rear_x_m=rear,
         width_m=_num(d, "width_m", path, where, lo=0.5, hi=4.0),
         axles=axles,
+        unladen=unladen,
     )
 
 

@@ -58,9 +58,11 @@ class Driver:
         self.last = None
 
     def reset(self, state: State, mask=None) -> None:
-        """Locate the preview point on the route (whole-route search) for the environments in ``mask``."""
+        """Locate the preview point on the route for the environments in ``mask``. Episodes start with
+        the front axle at the start of the route, so the search runs forward from there."""
         pts = self._preview_point(state)
-        proj = self.route.project(pts)
+        ahead = int(40 + self.gains.preview_m / 0.2)
+        proj = self.route.project(pts, np.zeros(len(pts), np.int64), back=0, ahead=ahead)
         if self.hint is None or mask is None:
             self.hint = proj.index
         else:

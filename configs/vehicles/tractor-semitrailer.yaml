@@ -66,6 +66,12 @@ units:
     front_x_m: 6.785
     rear_x_m: -6.815
     width_m: 2.55
+    unladen:  # tare of a 13.6 m curtain-sider (about 7.5 t), 1 t unsprung per axle; inertias of a hollow box
+      mass_kg: 7500
+      sprung_mass_kg: 4500
+      yaw_inertia_kgm2: 125000
+      roll_inertia_kgm2: 6000
+      cg_height_m: 1.2
     axles:
       # steerable for the trailer-steering laws (seed 001 section 5 limits of the CVDC A-trailer axles);
       # with zero command they are ordinary fixed axles

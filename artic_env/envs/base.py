@@ -1,0 +1,283 @@
+"""The batched episode engine shared by every artic-env environment.
+
+An :class:`ArticTask` runs N episodes at once on the batched dynamics core: one route, one set of
+parameters and one random generator per environment, one ``step`` call of the core per step. The
+Gymnasium ``Env`` (N = 1), the native ``VectorEnv`` and the stable-baselines3 ``VecEnv`` are thin
+shells over it (``artic_env/envs/shells.py``, ``artic_env/sb3.py``), so every view of an environment
+steps the same code.
+
+Each environment module subclasses ArticTask and defines what is specific to it: how an episode is
+sampled (``sample_episode``), the route (``make_route``), the action (``apply_action``), the
+observation (``observe``) and the reward and termination (``evaluate``). Its tunable numbers live in
+``configs/envs/<ENV_ID>.yaml``; keyword arguments of ``gymnasium.make`` override them, and an unknown
+keyword raises TypeError naming it.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .. import dynamics as dyn
+from ..control.driver import Driver, DriverGains
+from ..dynamics.params import A_SMAX, A_X, Params, build_params
+from ..metrics import PathHistory, jackknife_flags, ltr, rollover_flags
+from ..roads import Route, RouteBatch
+from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
+
+ENV_CONFIG_DIR = CONFIG_DIR / "envs"
+
+
+def load_env_config(env_id: str) -> dict:
+    with open(ENV_CONFIG_DIR / f"{env_id}.yaml") as f:
+        return yaml.safe_load(f)
+
+
+def _check_value(env_id: str, key: str, value: Any, default: Any) -> Any:
+    where = f"{env_id}: argument {key!r}"
+    if isinstance(default, bool):
+        if not isinstance(value, (bool, np.bool_)):
+            raise ValueError(f"{where}: expected true or false, got {value!r}")
+        return bool(value)
+    if isinstance(default, (int, float)) and not isinstance(default, bool):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+                or not math.isfinite(value):
+            raise ValueError(f"{where}: expected a finite number, got {value!r}")
+        return type(default)(value) if isinstance(default, int) else float(value)
+    if isinstance(default, list) and len(default) == 2 and all(isinstance(x, (int, float)) for x in default):
+        try:
+            lo, hi = (float(x) for x in value)
+        except (TypeError, ValueError):
+            raise ValueError(f"{where}: expected a range [low, high], got {value!r}") from None
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+            raise ValueError(f"{where}: expected a range [low, high] with low <= high, got {value!r}")
+        return [lo, hi]
+    if isinstance(default, str) and not isinstance(value, str):
+        raise ValueError(f"{where}: expected a string, got {value!r}")
+    return value
+
+
+class ArticTask:
+    """N episodes of one environment family on the batched core."""
+
+    env_id: str = ""
+    # metres of route per sample of the polyline; every route of a task fits ``route_capacity`` samples
+    route_capacity: int = 4096
+
+    def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
+                 **kwargs):
+        cfg = dict(load_env_config(self.env_id)["params"])
+        for k, v in kwargs.items():
+            if k not in cfg:
+                raise TypeError(f"{self.env_id}: unknown keyword argument {k!r}; known: vehicle, model, "
+                                f"render_mode, {', '.join(sorted(cfg))}")
+            cfg[k] = _check_value(self.env_id, k, v, cfg[k])
+        if model not in dyn.MODELS:
+            raise ValueError(f"{self.env_id}: model {model!r} is not available (built: {', '.join(dyn.MODELS)})")
+        if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"{self.env_id}: num_envs must be a positive integer, got {num_envs!r}")
+        self.cfg = cfg
+        self.model = model
+        self.vehicle = load_vehicle(vehicle if vehicle is not None else cfg["vehicle"])
+        self.N = int(num_envs)
+        self.dt = float(cfg["dt"])
+        self.substeps = int(cfg["substeps"])
+        self.max_steps = int(cfg["max_episode_steps"])
+        self.params = build_params(self.vehicle, self.N)
+        self._variants: dict = {}
+        self.state = dyn.initial_state(self.params)
+        self.routes = RouteBatch([self.default_route()] * self.N, capacity=self.route_capacity)
+        self.driver = Driver(self.routes, self.params, DriverGains(
+            preview_m=cfg.get("driver_preview_m", 0.0), lateral_gain=cfg.get("driver_lateral_gain", 1.0),
+            heading_gain=cfg.get("driver_heading_gain", 1.0), speed_gain_per_s=cfg.get("speed_gain_per_s", 3.0)))
+        self.trail = PathHistory(self.N, ds=0.25, max_points=512)
+        self.rngs = [np.random.default_rng() for _ in range(self.N)]
+        self.steps = np.zeros(self.N, dtype=np.int64)
+        self.ep: dict[str, np.ndarray] = {}
+        self.U, self.A, self.C = self.params.n_units, self.params.n_axles, self.params.n_couplings
+        self.steer_axles_tractor = [a for a in range(self.A) if self.params.axle_unit[a] == 0
+                                    and self.params.axle[0, a, A_SMAX] > 0]
+        self.trailer_steer_axles = [a for a in range(self.A) if self.params.axle_unit[a] >= 1
+                                    and self.params.axle[0, a, A_SMAX] > 0]
+        self.max_art = np.zeros((self.N, self.C))
+        self.max_off = np.zeros((self.N, self.U - 1))
+        self._reset_flags = np.ones(self.N, bool)
+        self.last_info: dict = {}
+        self.setup()
+
+    # -- hooks for the environment modules -----------------------------------------------------
+    def setup(self) -> None:
+        """Allocate task-specific arrays (called at the end of __init__)."""
+
+    def default_route(self) -> Route:
+        raise NotImplementedError
+
+    def sample_episode(self, rng: np.random.Generator) -> dict:
+        """Episode parameters for one environment, drawn from its own generator."""
+        raise NotImplementedError
+
+    def make_route(self, ep: dict) -> Route:
+        raise NotImplementedError
+
+    @property
+    def action_size(self) -> int:
+        raise NotImplementedError
+
+    @property
+    def observation_size(self) -> int:
+        raise NotImplementedError
+
+    def apply_action(self, action: np.ndarray) -> dyn.Inputs:
+        raise NotImplementedError
+
+    def observe(self) -> np.ndarray:
+        raise NotImplementedError
+
+    def evaluate(self, prev: dyn.State, info: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(reward, terminated, is_success) for every environment after a step."""
+        raise NotImplementedError
+
+    # -- episode management ------------------------------------------------------------------
+    def seed(self, seeds) -> None:
+        """Seed each environment's generator (``seeds`` a list with one int or None per env)."""
+        for i, s in enumerate(seeds):
+            self.rngs[i] = np.random.default_rng(s)
+
+    def variant_params(self, load: float, mu: np.ndarray, grade: float = 0.0, camber: float = 0.0) -> Params:
+        """Single-environment parameters for a load fraction (cached per load) and friction."""
+        key = round(float(load), 3)
+        base = self._variants.get(key)
+        if base is None:
+            base = build_params(self.vehicle.with_load(key), 1)
+            self._variants[key] = base
+        p = base.with_mu(np.broadcast_to(mu, (1, self.A, 2)))
+        return p.with_road(grade, camber)
+
+    def reset_envs(self, idx) -> None:
+        """Start new episodes in the environments ``idx`` (each from its own generator)."""
+        idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
+        if idx.size == 0:
+            return
+        mask = np.zeros(self.N, bool)
+        mask[idx] = True
+        for i in idx:
+            ep = self.sample_episode(self.rngs[i])
+            for k, v in ep.items():
+                if k not in self.ep:
+                    self.ep[k] = np.zeros((self.N,) + np.shape(v), dtype=np.asarray(v).dtype)
+                self.ep[k][i] = v
+            route = self.make_route(ep)
+            self.routes.set(int(i), route)
+            mu = np.full((self.A, 2), float(ep["mu"]))
+            if "mu_right" in ep:
+                mu[:, 1] = float(ep["mu_right"])
+            pi = self.variant_params(ep.get("load", 1.0), mu, ep.get("grade", 0.0), ep.get("camber", 0.0))
+            self.params.assign(int(i), pi)
+            xy0, h0, _ = route.at(0.0)
+            x_front = pi.axle[0, 0, A_X]
+            start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
+            si = dyn.initial_state(pi, speed=float(ep["speed"]), yaw=float(h0), x=start[0], y=start[1])
+            self.state.assign(int(i), si)
+        self.driver.mass = self.params.total_mass()
+        self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
+        self.driver.reset(self.state, mask)
+        geo = dyn.geometry(self.state, self.params)
+        self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
+        self.steps[idx] = 0
+        self.max_art[idx] = 0.0
+        self.max_off[idx] = 0.0
+        self._reset_flags |= mask
+        self.on_reset(idx)
+
+    def _update_static(self, idx) -> np.ndarray:
+        fz = self.driver.static_fz.copy()
+        for i in idx:
+            fz[i] = self.state.fz[i]  # initial_state starts at the static loads
+        return fz
+
+    def on_reset(self, idx) -> None:
+        """Task-specific per-episode initialisation after the common reset."""
+
+    @staticmethod
+    def _lead_point(geo) -> np.ndarray:
+        return geo["hitch"][:, 0] if geo["hitch"].shape[1] else geo["cg"][:, 0]
+
+    # -- stepping ------------------------------------------------------------------------------
+    def check_action(self, action) -> np.ndarray:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (self.N, self.action_size):
+            a = a.reshape(self.N, self.action_size) if a.size == self.N * self.action_size else a
+        if a.shape != (self.N, self.action_size):
+            raise ValueError(f"{self.env_id}: action has shape {np.shape(action)}, expected "
+                             f"{(self.N, self.action_size) if self.N > 1 else (self.action_size,)}")
+        bad = ~np.isfinite(a)
+        if bad.any():
+            n, k = np.argwhere(bad)[0]
+            where = f"environment {n}, " if self.N > 1 else ""
+            raise ValueError(f"{self.env_id}: action is not finite ({where}action index {k}: {a[n, k]})")
+        return np.clip(a, -1.0, 1.0)
+
+    def step(self, action):
+        a = self.check_action(action)
+        prev = self.state
+        inputs = self.apply_action(a)
+        self.state = dyn.step(self.state, inputs, self.params, self.dt, self.substeps)
+        self.steps += 1
+        info = self.common_info()
+        reward, terminated, success = self.evaluate(prev, info)
+        truncated = (self.steps >= self.max_steps) & ~terminated
+        info["is_success"] = success
+        self._reset_flags[:] = False
+        self.last_info = info
+        return self.observe(), reward.astype(np.float64), terminated, truncated, info
+
+    def common_info(self) -> dict:
+        st, p = self.state, self.params
+        geo = dyn.geometry(st, p)
+        self.trail.append(self._lead_point(geo))
+        self.geo = geo
+        art = np.degrees(dyn.articulation(st))
+        off = np.zeros((self.N, self.U - 1))
+        for i in range(1, self.U):
+            left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
+            off[:, i - 1] = left * turn
+        self.max_art = np.maximum(self.max_art, np.abs(art))
+        self.max_off = np.maximum(self.max_off, np.abs(off))
+        proj = self.driver.last
+        return {
+            "articulation_deg": art,
+            "offtracking_m": off,
+            "jackknife": jackknife_flags(st, self.cfg["jackknife_deg"]).any(axis=1) if self.C else np.zeros(self.N, bool),
+            "rollover": rollover_flags(st, p).any(axis=1),
+            "lane_error_m": proj.lateral.copy() if proj is not None else np.zeros(self.N),
+            "speed_kmh": st.vel[:, 0, 0] * 3.6,
+            "ltr": ltr(st, p),
+            "max_articulation_deg": self.max_art.max(axis=1) if self.C else np.zeros(self.N),
+            "max_offtracking_m": self.max_off.max(axis=1) if self.U > 1 else np.zeros(self.N),
+        }
+
+    # -- observation helpers -------------------------------------------------------------------
+    def route_errors(self):
+        """Lateral error (positive left) and heading error (route minus tractor) of the driver's point."""
+        proj = self.driver.last
+        herr = (proj.heading - self.state.yaw[:, 0] + np.pi) % (2 * np.pi) - np.pi
+        return proj.lateral, herr, proj.s
+
+    def unit_lane_errors(self) -> np.ndarray:
+        """Lateral offset from the route (N, 2U): every unit's CG and rear end (windowed search)."""
+        geo = self.geo
+        out = np.zeros((self.N, 2 * self.U))
+        if not hasattr(self, "_lane_hints"):
+            self._lane_hints = {}
+        for i in range(self.U):
+            for k, pt in enumerate((geo["cg"][:, i], geo["rear"][:, i])):
+                key = (i, k)
+                h = self._lane_hints.get(key)
+                # episodes start in line at the start of the route: points behind it project to segment 0
+                h = np.zeros(self.N, np.int64) if h is None else np.where(self._reset_flags, 0, h)
+                pr = self.routes.project(pt, h, back=20, ahead=20)
+                self._lane_hints[key] = pr.index
+                out[:, 2 * i + k] = pr.lateral
+        return out
