@@ -293,3 +293,29 @@ def test_split_mu_braking_yaws_towards_the_high_friction_side():
     mirrored = build_params(v, 1, mu=mu[:, :, ::-1].copy())
     s2 = run(initial_state(mirrored, speed=20.0), i, mirrored, 1.5)
     assert s2.yaw[0, 0] == pytest.approx(-s.yaw[0, 0], rel=1e-6)
+
+
+def test_sliding_wheel_without_brake_spins_up_to_rolling_within_a_step():
+    """A wheel turning slower than the road with no torque on it must spin up to (nearly) free rolling
+    in milliseconds (I omega' = -R F_x with F_x at the friction limit), not flip-flop about it."""
+    p = build_params(load_vehicle("tractor-semitrailer"), mu=0.3)
+    s = initial_state(p, speed=2.25)
+    s.omega[:] = 0.8 * s.omega
+    s = step(s, Inputs.zeros(p), p)
+    rolling = s.vel[0, p.axle_unit, 0] / p.axle[0, :, 2]  # u / R per axle
+    np.testing.assert_allclose(s.omega[0], np.repeat(rolling[:, None], 2, axis=1), rtol=0.01)
+    s2 = step(s, Inputs.zeros(p), p)
+    np.testing.assert_allclose(s2.omega, s.omega, rtol=0.005)
+
+
+def test_overbraked_wheel_locks_as_fast_as_its_inertia_allows():
+    p = build_params(load_vehicle("tractor-semitrailer"), mu=0.8)
+    s = initial_state(p, speed=20.0)
+    i = Inputs.zeros(p)
+    i.brake[:, 1] = 1e6  # drive axle: capacity 30 kN m against about 0.8 * 54 kN * 0.52 m = 22 kN m of grip
+    for k in range(10):
+        s = step(s, i, p, dt=0.05)
+        if (s.omega[0, 1] == 0).all():
+            break
+    # I omega / (T_b - mu F_z R) = 24 * 38 / (30000 - 22500) ~ 0.12 s
+    assert (s.omega[0, 1] == 0).all() and 0.05 <= s.t[0] <= 0.25

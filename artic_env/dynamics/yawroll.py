@@ -45,7 +45,8 @@ breaks the algebraic loop between loads and tyre forces.
 Integration
 -----------
 Fixed step with substeps. Each substep: steering moves towards its command within its rate limit;
-wheel speeds advance implicitly (tyre force linearised in omega, brake lock handled exactly); the
+wheel speeds advance by backward Euler (the implicit equation solved per wheel by bracketed regula
+falsi, brake lock handled exactly); the
 body velocities advance by explicit Euler with the forces at the new wheel speeds, the poses by the
 new velocities (semi-implicit Euler), then the trailing units' velocities are projected back onto
 the coupling constraints; the loads relax towards their quasi-static values.
@@ -341,6 +342,69 @@ def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, 
 
 
 @njit(cache=True, error_model="numpy")
+def _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model):
+    sx, sy = wheel_slips(uw, vw, om, R, vlow)
+    return tyre_force(model, sx, sy, fz, mu, cs, ca)
+
+
+@njit(cache=True, error_model="numpy")
+def _wheel_implicit(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
+    """Backward-Euler wheel spin: I (om' - om) = h (T_drive - T_brake - R F_x(om')), with the brake as
+    Coulomb friction against the rotation. F_x rises monotonically with om', so the root is bracketed
+    between om and the explicit (zero-tyre-stiffness) update and found by regula falsi (Illinois).
+    A wheel whose update would reverse its rotation under the brake locks at 0. Returns om' and the
+    tyre forces there."""
+    if om > 1e-9:
+        tq = tdrive - tb
+    elif om < -1e-9:
+        tq = tdrive + tb
+    else:  # locked: does the net torque overcome the brake?
+        t0 = tdrive - R * fx0
+        if t0 > tb:
+            tq = tdrive - tb
+        elif t0 < -tb:
+            tq = tdrive + tb
+        else:
+            return 0.0, fx0, fy0
+    g0 = -h * (tq - R * fx0)  # residual at om' = om (Iw * 0 - h * torque)
+    if g0 == 0.0:
+        return om, fx0, fy0
+    # explicit bound: the tyre force can only move towards reducing the torque
+    om_b = om - g0 / Iw
+    fxb, fyb = _wheel_eval(om_b, uw, vw, R, fz, mu, cs, ca, vlow, model)
+    gb = Iw * (om_b - om) - h * (tq - R * fxb)
+    a_om, a_g, a_fx, a_fy = om, g0, fx0, fy0
+    b_om, b_g, b_fx, b_fy = om_b, gb, fxb, fyb
+    if a_g * b_g > 0.0:  # no sign change (should not happen): take the bound
+        x, fxx, fyx = b_om, b_fx, b_fy
+    else:
+        x, fxx, fyx = b_om, b_fx, b_fy
+        side = 0
+        for _ in range(6):
+            if abs(b_om - a_om) < 1e-4:
+                break
+            x = (a_om * b_g - b_om * a_g) / (b_g - a_g)
+            fxx, fyx = _wheel_eval(x, uw, vw, R, fz, mu, cs, ca, vlow, model)
+            gx = Iw * (x - om) - h * (tq - R * fxx)
+            if abs(gx) < 1e-6 * h * (abs(tq) + 1.0):
+                break
+            if gx * b_g > 0.0:
+                b_om, b_g, b_fx, b_fy = x, gx, fxx, fyx
+                if side == -1:
+                    a_g *= 0.5
+                side = -1
+            else:
+                a_om, a_g, a_fx, a_fy = x, gx, fxx, fyx
+                if side == 1:
+                    b_g *= 0.5
+                side = 1
+    if (om > 1e-9 and x < 0.0) or (om < -1e-9 and x > 0.0) or (abs(om) <= 1e-9 and x * tq < 0.0):
+        f0x, f0y = _wheel_eval(0.0, uw, vw, R, fz, mu, cs, ca, vlow, model)
+        return 0.0, f0x, f0y
+    return x, fxx, fyx
+
+
+@njit(cache=True, error_model="numpy")
 def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                 steer_cmd, drive, brake,
                 unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub):
@@ -355,9 +419,6 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     vw = np.zeros((A, 2))
     fx = np.zeros((A, 2))
     fy = np.zeros((A, 2))
-    fx1 = np.zeros((A, 2))
-    fy1 = np.zeros((A, 2))
-    om1 = np.zeros((A, 2))
     acc = np.zeros((U, 4))
     lam = np.zeros((max(C, 1), 2))
     fxu_unit = np.zeros(U)
@@ -390,46 +451,19 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                     steer[n, a] += min(max(cmd - steer[n, a], -dmax), dmax)
             _wheel_steer(steer[n], ax, A, dw)
             _contact_velocities(vel[n], ax, axle_unit, A, dw, uw, vw)
-            # wheel spin, implicit in the tyre force
+            # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
             _tyres(model, uw, vw, omega[n], fz[n], mu[n], ax, A, vlow, fx, fy)
-            for a in range(A):
-                for s in range(2):
-                    om1[a, s] = omega[n, a, s] + 0.01
-            _tyres(model, uw, vw, om1, fz[n], mu[n], ax, A, vlow, fx1, fy1)
             for a in range(A):
                 R = ax[a, A_R]
                 Iw = ax[a, A_IW]
                 for s in range(2):
-                    k = max((fx1[a, s] - fx[a, s]) / 0.01, 0.0)
-                    ieff = Iw + h * R * k
-                    tnet = td * ax[a, A_DRIVE] - R * fx[a, s]
                     tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
-                    om = omega[n, a, s]
-                    if om > 1e-9:
-                        om_new = om + h * (tnet - tb) / ieff
-                        if om_new < 0.0:
-                            om_new = 0.0
-                    elif om < -1e-9:
-                        om_new = om + h * (tnet + tb) / ieff
-                        if om_new > 0.0:
-                            om_new = 0.0
-                    else:
-                        if tnet > tb:
-                            om_new = h * (tnet - tb) / ieff
-                        elif tnet < -tb:
-                            om_new = h * (tnet + tb) / ieff
-                        else:
-                            om_new = 0.0
+                    om_new, fxn, fyn = _wheel_implicit(
+                        omega[n, a, s], td * ax[a, A_DRIVE], tb, fx[a, s], fy[a, s], uw[a, s], vw[a, s], R, Iw, h,
+                        fz[n, a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA], vlow, model)
                     omega[n, a, s] = om_new
-                    # forces at the new wheel speed: linearised for small changes, else evaluated
-                    dom = om_new - om
-                    if abs(dom) <= 0.02:
-                        fx[a, s] += (fx1[a, s] - fx[a, s]) * (dom / 0.01)
-                        fy[a, s] += (fy1[a, s] - fy[a, s]) * (dom / 0.01)
-                    else:
-                        sx, sy = wheel_slips(uw[a, s], vw[a, s], om_new, R, vlow)
-                        fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
-                                                        ax[a, A_CA])
+                    fx[a, s] = fxn
+                    fy[a, s] = fyn
             _accelerations(vel[n], yaw[n], roll[n], fx, fy, dw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
                            acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b)
             for i in range(U):

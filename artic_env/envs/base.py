@@ -200,6 +200,10 @@ class ArticTask:
     def on_reset(self, idx) -> None:
         """Task-specific per-episode initialisation after the common reset."""
 
+    def reset_info(self, i: int) -> dict:
+        """The info returned by reset for environment ``i`` (episode parameters, for evaluation)."""
+        return {"speed_kmh": float(self.state.vel[i, 0, 0] * 3.6), "mu": float(self.ep["mu"][i])}
+
     @staticmethod
     def _lead_point(geo) -> np.ndarray:
         return geo["hitch"][:, 0] if geo["hitch"].shape[1] else geo["cg"][:, 0]
