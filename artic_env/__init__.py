@@ -10,6 +10,9 @@ __version__ = "0.1.0"
 _ENVS = {
     # id: (module, class prefix)
     "ArticBrakeBend-v0": ("brake_bend", "ArticBrakeBend"),
+    "ArticTrailerSteer-v0": ("trailer_steer", "ArticTrailerSteer"),
+    "ArticSplitBrake-v0": ("split_brake", "ArticSplitBrake"),
+    "ArticLaneChange-v0": ("lane_change", "ArticLaneChange"),
 }
 
 

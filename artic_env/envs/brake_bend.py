@@ -214,7 +214,7 @@ class BrakeBendTask(ArticTask):
         info["failure"] = np.array(FAILURES, dtype=object)[fail]
         info["brake_level"] = self.pedal.copy()
         s_front = self.driver.last.s - self.driver.gains.preview_m
-        info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], np.nan)
+        info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], -1.0)  # -1 until stopped
         return reward, (fail > 0) | success, success
 
 

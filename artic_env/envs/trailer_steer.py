@@ -1,0 +1,167 @@
+"""ArticTrailerSteer-v0: low-speed path following with steered trailer axles (seed 001).
+
+## Description
+The simulated driver steers the tractor's front axle along a route (450-degree roundabout, PBS
+90-degree turn, S-bend or a random sequence of arcs) at 5 to 15 km/h on a road of friction 0.1 to 0.8
+with random camber and grade (seed 001 section 7). The agent steers every steerable trailer and dolly
+axle so that the rear end of each trailing unit follows the path of the tractor's fifth wheel (hitch 0).
+Works for ``tractor-semitrailer`` (default), ``b-double``, ``a-double`` and ``a-triple``.
+
+## Action space
+``Box(-1, 1, (n_steered_axles,))``: the road-wheel angle of each steerable axle on a trailing unit
+(front to rear), scaled to that axle's limit (seed 001 section 5: 33.5 deg for dollies and B-trailers,
+16.7/16.7/23.5 deg for A-trailer axles). Zero is the unsteered trailer.
+
+## Observation space
+``Box(-10, 10, (n,), float32)``:
+
+| block | observation | normalisation |
+|---|---|---|
+| 2 | tractor speed, tractor yaw rate | / 5 m/s, / 0.5 rad/s |
+| C, C | articulation angle and rate of each coupling | / 0.5 rad, / 0.5 rad/s |
+| U - 1 | off-tracking of each trailing unit's rear end from the fifth-wheel path (inside +) | / 1 m |
+| U - 1 | heading of that path at the rear end minus the unit's yaw | / 0.5 rad |
+| n_steered | current steer angle of each steered trailer axle | / its limit |
+| 4 | route curvature 0, 5, 10, 20 m ahead of the tractor's front axle | x 10 m |
+
+## Rewards
+Per step: minus ``reward_offtracking`` x the sum over trailing units of |off-tracking| (m), minus
+``reward_effort`` x the mean squared action; ``reward_failure`` on jack-knife or rollover.
+
+## Starting state
+In line on a straight approach at the episode speed.
+
+## Episode end
+Terminates at the end of the route (success if every |off-tracking| stayed below
+``success_offtracking_m``), on jack-knife (|articulation| > ``jackknife_deg``) or rollover;
+truncated after ``max_episode_steps`` (1200, 60 s; success judged the same way).
+
+## Arguments
+``gymnasium.make("ArticTrailerSteer-v0", vehicle=..., model="yaw-roll", render_mode=None, **overrides)``,
+overrides from ``configs/envs/ArticTrailerSteer-v0.yaml`` (e.g. ``routes=["roundabout"]``).
+
+## Version history
+- v0: first release.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import dynamics as dyn
+from ..dynamics.params import A_SMAX, U_XR
+from ..roads import Route
+from .base import ArticTask
+from .shells import ArticEnv, ArticVectorEnv
+
+ROUTE_KINDS = ("roundabout", "pbs-turn", "s-bend", "random")
+
+
+class TrailerSteerTask(ArticTask):
+    env_id = "ArticTrailerSteer-v0"
+    route_capacity = 1400
+
+    def setup(self):
+        if not self.trailer_steer_axles:
+            raise ValueError(f"{self.env_id}: vehicle {self.vehicle.name!r} has no steerable trailer axles")
+        bad = [r for r in self.cfg["routes"] if r not in ROUTE_KINDS]
+        if bad or not self.cfg["routes"]:
+            raise ValueError(f"{self.env_id}: routes must be a non-empty list from {ROUTE_KINDS}, got {self.cfg['routes']}")
+        self.limits = self.params.axle[:, self.trailer_steer_axles, A_SMAX]
+        self.failed = np.zeros(self.N, bool)
+
+    @property
+    def action_size(self):
+        return len(self.trailer_steer_axles)
+
+    @property
+    def observation_size(self):
+        return 2 + 2 * self.C + 2 * (self.U - 1) + self.action_size + 4
+
+    def default_route(self):
+        return Route([{"straight": {"length_m": 20.0}}, {"arc": {"radius_m": 15.0, "angle_deg": 90.0}}],
+                     ds=0.5, tail_m=60.0)
+
+    def sample_episode(self, rng):
+        c = self.cfg
+        kind = c["routes"][int(rng.integers(len(c["routes"])))]
+        ep = {"kind": float(ROUTE_KINDS.index(kind)), "speed": rng.uniform(*c["speed_kmh"]) / 3.6,
+              "mu": rng.uniform(*c["mu"]), "camber": math.radians(rng.uniform(*c["camber_deg"])),
+              "grade": math.radians(rng.uniform(*c["grade_deg"])),
+              "side": float(rng.choice([-1.0, 1.0])), "r1": rng.uniform(*c["roundabout_radius_m"]),
+              "sb_r": rng.uniform(*c["sbend_radius_m"]), "sb_a": rng.uniform(*c["sbend_angle_deg"])}
+        n = int(c["random_segments"])
+        ep["rand_r"] = rng.uniform(*c["random_radius_m"], size=n)
+        ep["rand_a"] = rng.uniform(*c["random_angle_deg"], size=n) * rng.choice([-1.0, 1.0], size=n)
+        return ep
+
+    def make_route(self, ep):
+        c = self.cfg
+        kind = ROUTE_KINDS[int(ep["kind"])]
+        side = float(ep["side"])
+        segs = [{"straight": {"length_m": c["approach_m"]}}]
+        if kind == "roundabout":
+            segs.append({"arc": {"radius_m": float(ep["r1"]), "angle_deg": side * c["roundabout_sweep_deg"]}})
+        elif kind == "pbs-turn":
+            segs.append({"arc": {"radius_m": c["pbs_radius_m"], "angle_deg": side * 90.0}})
+        elif kind == "s-bend":
+            r, a = float(ep["sb_r"]), float(ep["sb_a"])
+            segs += [{"arc": {"radius_m": r, "angle_deg": side * a}}, {"arc": {"radius_m": r, "angle_deg": -side * a}}]
+        else:
+            segs += [{"arc": {"radius_m": float(r), "angle_deg": float(a)}} for r, a in zip(ep["rand_r"], ep["rand_a"])]
+        segs.append({"straight": {"length_m": c["exit_m"]}})
+        return Route(segs, ds=0.5, tail_m=60.0)
+
+    def on_reset(self, idx):
+        self.failed[idx] = False
+        self.driver.steer(self.state)
+
+    def apply_action(self, a):
+        delta, _ = self.driver.steer(self.state)
+        drive, brake = self.driver.speed(self.state, self.ep["speed"])
+        inputs = dyn.Inputs(np.zeros((self.N, self.A)), drive, brake)
+        inputs.steer[:, self.steer_axles_tractor] = delta[:, None]
+        inputs.steer[:, self.trailer_steer_axles] = a * self.limits
+        return inputs
+
+    def observe(self):
+        st = self.state
+        geo = dyn.geometry(st, self.params)
+        off = np.zeros((self.N, self.U - 1))
+        hd = np.zeros((self.N, self.U - 1))
+        for i in range(1, self.U):
+            left, heading, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
+            off[:, i - 1] = left * turn
+            hd[:, i - 1] = (heading - st.yaw[:, i] + np.pi) % (2 * np.pi) - np.pi
+        proj = self.driver.last
+        s_front = proj.s - self.driver.gains.preview_m
+        curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :])
+        art = dyn.articulation(st)
+        art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
+        return np.concatenate([st.vel[:, 0, :1] / 5.0, st.vel[:, 0, 2:3] / 0.5, art / 0.5, art_rate / 0.5, off,
+                               hd / 0.5, st.steer[:, self.trailer_steer_axles] / self.limits, curv * 10.0], axis=1)
+
+    def evaluate(self, prev, info):
+        c = self.cfg
+        off = np.abs(info["offtracking_m"]).sum(axis=1)
+        fail = info["jackknife"] | info["rollover"]
+        s_front = self.driver.last.s - self.driver.gains.preview_m
+        at_end = s_front >= self.routes.length
+        a = self.state.steer[:, self.trailer_steer_axles] / self.limits
+        reward = -c["reward_offtracking"] * off - c["reward_effort"] * (a ** 2).mean(axis=1) \
+            + np.where(fail, c["reward_failure"], 0.0)
+        self.failed |= fail
+        success = ~self.failed & (info["max_offtracking_m"] <= c["success_offtracking_m"])
+        info["route_progress"] = np.clip(s_front / self.routes.length, 0.0, 1.0)
+        return reward, fail | at_end, success
+
+
+class ArticTrailerSteerEnv(ArticEnv):
+    __doc__ = __doc__
+    task_cls = TrailerSteerTask
+
+
+class ArticTrailerSteerVectorEnv(ArticVectorEnv):
+    __doc__ = __doc__
+    task_cls = TrailerSteerTask
