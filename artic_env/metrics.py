@@ -10,7 +10,10 @@
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from .dynamics import T_FZQS, State, articulation
 from .dynamics.params import Params
@@ -67,42 +70,11 @@ class PathHistory:
         there (+1 left, -1 right; +1 on a straight) and the closest segment index (a hint for the next
         call, which then searches only hint-back .. hint+ahead). ``rows`` restricts the query to
         those environments (``pts`` and ``hint`` then have one row per entry)."""
-        K = self.buf.shape[1]
         buf = self.buf if rows is None else self.buf[rows]
         count = self.count if rows is None else self.count[rows]
-        N = buf.shape[0]
-        rows = np.arange(N)
-        if hint is None:
-            cand = np.broadcast_to(np.arange(K - 1), (N, K - 1))
-        else:
-            cand = np.clip(np.asarray(hint)[:, None] + np.arange(-back, ahead)[None, :], 0, K - 2)
-        a = buf[rows[:, None], cand]
-        ab = buf[rows[:, None], cand + 1] - a
-        valid = cand < (count[:, None] - 1)
-        L2 = np.maximum((ab ** 2).sum(-1), 1e-12)
-        t = np.clip(((pts[:, None, :] - a) * ab).sum(-1) / L2, 0.0, 1.0)
-        proj = a + t[..., None] * ab
-        d2 = ((pts[:, None, :] - proj) ** 2).sum(-1)
-        d2 = np.where(valid, d2, np.inf)
-        jj = np.argmin(d2, axis=1)
-        j = cand[rows, jj]
-        abj = ab[rows, jj]
-        rel = pts - proj[rows, jj]
-        left = np.sign(abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]) * np.sqrt(d2[rows, jj])
-        seg = buf[:, 1:] - buf[:, :-1]
-
-        def hdg(k):
-            k = np.clip(k, 0, np.maximum(count - 2, 0))
-            return np.arctan2(seg[rows, k, 1], seg[rows, k, 0])
-
-        hj = hdg(j)
-        tj = t[rows, jj]
-        dh_m = (hj - hdg(j - 1) + np.pi) % (2 * np.pi) - np.pi
-        dh_p = (hdg(j + 1) - hj + np.pi) % (2 * np.pi) - np.pi
-        heading = hj + np.where(tj < 0.5, (tj - 0.5) * dh_m, (tj - 0.5) * dh_p)
-        dh = (hdg(j + look) - hdg(j - look) + np.pi) % (2 * np.pi) - np.pi
-        turn = np.where(np.abs(dh) > 1e-3, np.sign(dh), 1.0)
-        return left, heading, turn, j
+        h = np.zeros(buf.shape[0], np.int64) if hint is None else np.ascontiguousarray(hint, dtype=np.int64)
+        return _trail_closest(buf, count, np.ascontiguousarray(pts, dtype=float), h, int(back), int(ahead),
+                              hint is None, int(look))
 
     def tracked(self, key, pts: np.ndarray, reset: np.ndarray | None = None):
         """``closest`` for a point that moves along the trail, remembering its hint under ``key``:
@@ -153,3 +125,63 @@ def rollover_flags(state: State, params: Params) -> np.ndarray:
 def jackknife_flags(state: State, threshold_deg: float) -> np.ndarray:
     """(N, C) bool: |articulation| of the coupling exceeds ``threshold_deg``."""
     return np.abs(np.degrees(articulation(state))) > threshold_deg
+
+
+@njit(cache=True, error_model="numpy")
+def _seg_heading(buf, n, k, count):
+    k = min(max(k, 0), max(count - 2, 0))
+    return math.atan2(buf[n, k + 1, 1] - buf[n, k, 1], buf[n, k + 1, 0] - buf[n, k, 0])
+
+
+@njit(cache=True, error_model="numpy")
+def _wrap(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@njit(cache=True, error_model="numpy")
+def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
+    N = buf.shape[0]
+    left = np.empty(N)
+    heading = np.empty(N)
+    turn = np.empty(N)
+    idx = np.empty(N, np.int64)
+    for n in range(N):
+        last = count[n] - 2  # last valid segment
+        lo = 0 if full else min(max(hint[n] - back, 0), max(last, 0))
+        hi = last if full else min(hint[n] + ahead, last)
+        best = 1e300
+        bj = lo
+        bt = 0.0
+        px = pts[n, 0]
+        py = pts[n, 1]
+        for j in range(lo, hi + 1):
+            ax = buf[n, j, 0]
+            ay = buf[n, j, 1]
+            dx = buf[n, j + 1, 0] - ax
+            dy = buf[n, j + 1, 1] - ay
+            L2 = max(dx * dx + dy * dy, 1e-12)
+            t = min(max(((px - ax) * dx + (py - ay) * dy) / L2, 0.0), 1.0)
+            ex = px - (ax + t * dx)
+            ey = py - (ay + t * dy)
+            d2 = ex * ex + ey * ey
+            if d2 < best:
+                best = d2
+                bj = j
+                bt = t
+        dx = buf[n, bj + 1, 0] - buf[n, bj, 0]
+        dy = buf[n, bj + 1, 1] - buf[n, bj, 1]
+        ex = px - (buf[n, bj, 0] + bt * dx)
+        ey = py - (buf[n, bj, 1] + bt * dy)
+        cr = dx * ey - dy * ex
+        left[n] = (1.0 if cr > 0 else (-1.0 if cr < 0 else 0.0)) * math.sqrt(best)
+        # heading blended between neighbouring chords so that it varies smoothly along the trail
+        c = count[n]
+        hj = _seg_heading(buf, n, bj, c)
+        if bt < 0.5:
+            heading[n] = hj + (bt - 0.5) * _wrap(hj - _seg_heading(buf, n, bj - 1, c))
+        else:
+            heading[n] = hj + (bt - 0.5) * _wrap(_seg_heading(buf, n, bj + 1, c) - hj)
+        dh = _wrap(_seg_heading(buf, n, bj + look, c) - _seg_heading(buf, n, bj - look, c))
+        turn[n] = (1.0 if dh > 0 else -1.0) if abs(dh) > 1e-3 else 1.0
+        idx[n] = bj
+    return left, heading, turn, idx

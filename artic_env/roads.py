@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
 import numpy as np
+from numba import njit
 
 SEGMENT_KEYS = {"straight": {"length_m"}, "arc": {"radius_m", "angle_deg"},
                 "lane-change": {"length_m", "offset_m"}}
@@ -179,6 +180,65 @@ def route_from_spec(spec: Any, name: str = "") -> Route:
     return Route(spec, name=name)
 
 
+@njit(cache=True, error_model="numpy")
+def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
+    """Closest point of each environment's polyline to its query point (windowed around hint unless
+    ``full``). Returns s, signed lateral offset (left +), heading, curvature, segment index."""
+    N, K = s.shape
+    s_out = np.empty(N)
+    lat = np.empty(N)
+    h_out = np.empty(N)
+    k_out = np.empty(N)
+    idx = np.empty(N, np.int64)
+    for n in range(N):
+        lo = 0 if full else max(hint[n] - back, 0)
+        hi = K - 1 if full else min(hint[n] + ahead, K - 1)
+        best = 1e300
+        bj = lo
+        bt = 0.0
+        px = pts[n, 0]
+        py = pts[n, 1]
+        for j in range(lo, hi):
+            ax = xy[n, j, 0]
+            ay = xy[n, j, 1]
+            dx = xy[n, j + 1, 0] - ax
+            dy = xy[n, j + 1, 1] - ay
+            L2 = max(dx * dx + dy * dy, 1e-12)
+            t = ((px - ax) * dx + (py - ay) * dy) / L2
+            t = min(max(t, 0.0), 1.0)
+            ex = px - (ax + t * dx)
+            ey = py - (ay + t * dy)
+            d2 = ex * ex + ey * ey
+            if d2 < best:
+                best = d2
+                bj = j
+                bt = t
+        dx = xy[n, bj + 1, 0] - xy[n, bj, 0]
+        dy = xy[n, bj + 1, 1] - xy[n, bj, 1]
+        ex = px - (xy[n, bj, 0] + bt * dx)
+        ey = py - (xy[n, bj, 1] + bt * dy)
+        cr = dx * ey - dy * ex
+        sg = 1.0 if cr > 0 else (-1.0 if cr < 0 else 0.0)
+        lat[n] = sg * math.sqrt(best)
+        s_out[n] = s[n, bj] + bt * (s[n, bj + 1] - s[n, bj])
+        h_out[n] = hd[n, bj] + bt * (hd[n, bj + 1] - hd[n, bj])
+        k_out[n] = kappa[n, bj + 1]
+        idx[n] = bj
+    return s_out, lat, h_out, k_out, idx
+
+
+@njit(cache=True, error_model="numpy")
+def _curvature_kernel(s, kappa, q):
+    N, M = q.shape
+    out = np.empty((N, M))
+    for n in range(N):
+        for m in range(M):
+            j = np.searchsorted(s[n], q[n, m])
+            j = min(max(j, 1), s.shape[1] - 1)
+            out[n, m] = kappa[n, j]
+    return out
+
+
 class RouteBatch:
     """One route per environment, stored as equally long polylines (N, K) so that projection, look-up
     and replacement are vectorised. Build from Route objects; ``set(i, route)`` swaps one row."""
@@ -221,42 +281,15 @@ class RouteBatch:
     def project(self, pts: np.ndarray, hint: np.ndarray | None = None, back: int = 8, ahead: int = 40) -> Projection:
         """Project one point per environment (N, 2). With ``hint`` only segments hint-back .. hint+ahead
         are searched (the point moved little since the hint); without it the whole route."""
-        pts = np.asarray(pts, dtype=float)
-        N = pts.shape[0]
-        K = self.K - 1
-        if hint is None:
-            cand = np.broadcast_to(np.arange(K), (N, K))
-        else:
-            cand = np.clip(np.asarray(hint, np.int64)[:, None] + np.arange(-back, ahead)[None, :], 0, K - 1)
-        rows = np.arange(N)[:, None]
-        a = self.xy[rows, cand]
-        b = self.xy[rows, cand + 1]
-        ab = b - a
-        L2 = np.maximum((ab ** 2).sum(-1), 1e-12)
-        t = np.clip(((pts[:, None, :] - a) * ab).sum(-1) / L2, 0.0, 1.0)
-        proj = a + t[..., None] * ab
-        d2 = ((pts[:, None, :] - proj) ** 2).sum(-1)
-        j = np.argmin(d2, axis=1)
-        r = np.arange(N)
-        seg = cand[r, j]
-        tt = t[r, j]
-        abj = ab[r, j]
-        rel = pts - proj[r, j]
-        cross = abj[:, 0] * rel[:, 1] - abj[:, 1] * rel[:, 0]
-        lat = np.sign(cross) * np.sqrt(d2[r, j])
-        s = self.s[r, seg] + tt * (self.s[r, seg + 1] - self.s[r, seg])
-        hd = self.heading[r, seg] + tt * (self.heading[r, seg + 1] - self.heading[r, seg])
-        return Projection(s, lat, hd, self.curvature[r, seg + 1], seg)
+        pts = np.ascontiguousarray(pts, dtype=float)
+        h = np.zeros(pts.shape[0], np.int64) if hint is None else np.ascontiguousarray(hint, dtype=np.int64)
+        s, lat, hd, k, idx = _project_kernel(self.xy, self.s, self.heading, self.curvature, pts, h, int(back),
+                                             int(ahead), hint is None)
+        return Projection(s, lat, hd, k, idx)
 
     def curvature_at(self, s: np.ndarray) -> np.ndarray:
         """Curvature at distances ``s`` (N, M) along each environment's route."""
-        s = np.asarray(s, float)
-        N, M = s.shape
-        big = self.s[:, -1].max() + 1.0
-        flat = (self.s + big * np.arange(N)[:, None]).ravel()
-        q = (np.clip(s, 0, self.s[:, -1:]) + big * np.arange(N)[:, None]).ravel()
-        idx = np.clip(np.searchsorted(flat, q), 1, flat.size - 1)
-        return self.curvature.ravel()[idx].reshape(N, M)
+        return _curvature_kernel(self.s, self.curvature, np.ascontiguousarray(s, dtype=float))
 
     def at(self, s: np.ndarray):
         """Position (N, 2) and heading (N,) at distance ``s`` (N,) along each route."""

@@ -31,11 +31,11 @@ class ArticSB3VecEnv(VecEnv):
     def __init__(self, env_id: str, n_envs: int, seed: int | None = None, **env_kwargs):
         self.task = _task_class(env_id)(n_envs, **env_kwargs)
         obs_space, act_space = _spaces(self.task)
+        self.render_mode = None
         super().__init__(n_envs, obs_space, act_space)
         self.env_id = env_id
         self._seeds: list | None = None
         self._actions = None
-        self.render_mode = None
         self.seed(seed)
 
     # -- VecEnv API --------------------------------------------------------------------------

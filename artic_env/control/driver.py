@@ -73,16 +73,17 @@ class Driver:
         geo = geometry(state, self.params)
         return geo["axle"][:, 0], geo
 
-    def _preview_point(self, state: State):
-        fa, _ = self._front_axle(state)
+    def _preview_point(self, state: State, front_axle=None):
+        fa = self._front_axle(state)[0] if front_axle is None else front_axle
         psi = state.yaw[:, 0]
         L = self.gains.preview_m
         return fa + L * np.stack([np.cos(psi), np.sin(psi)], -1)
 
-    def steer(self, state: State) -> tuple[np.ndarray, "object"]:
-        """Front road-wheel steer command (N,), rad, and the route projection of the preview point."""
-        pts = self._preview_point(state)
-        proj = self.route.project(pts, hint=self.hint)
+    def steer(self, state: State, front_axle=None) -> tuple[np.ndarray, "object"]:
+        """Front road-wheel steer command (N,), rad, and the route projection of the preview point.
+        ``front_axle`` (N, 2), if given, is the front axle centre of ``state`` (saves a geometry pass)."""
+        pts = self._preview_point(state, front_axle)
+        proj = self.route.project(pts, hint=self.hint, back=6, ahead=16)
         self.hint = proj.index
         g = self.gains
         u = state.vel[:, 0, 0]

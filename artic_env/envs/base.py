@@ -184,6 +184,7 @@ class ArticTask:
         self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
         self.driver.reset(self.state, mask)
         geo = dyn.geometry(self.state, self.params)
+        self.geo = geo
         self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
         self.steps[idx] = 0
         self.max_art[idx] = 0.0
@@ -281,7 +282,7 @@ class ArticTask:
                 h = self._lane_hints.get(key)
                 # episodes start in line at the start of the route: points behind it project to segment 0
                 h = np.zeros(self.N, np.int64) if h is None else np.where(self._reset_flags, 0, h)
-                pr = self.routes.project(pt, h, back=20, ahead=20)
+                pr = self.routes.project(pt, h, back=6, ahead=14)
                 self._lane_hints[key] = pr.index
                 out[:, 2 * i + k] = pr.lateral
         return out

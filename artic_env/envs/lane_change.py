@@ -86,7 +86,7 @@ class LaneChangeTask(ArticTask):
         self.driver.steer(self.state)
 
     def apply_action(self, a):
-        delta, _ = self.driver.steer(self.state)
+        delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
         drive, brake = self.driver.speed(self.state, self.ep["speed"])
         inputs = dyn.Inputs(np.zeros((self.N, self.A)), drive, brake)
         inputs.steer[:, self.steer_axles_tractor] = delta[:, None]

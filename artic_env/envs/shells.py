@@ -75,7 +75,8 @@ class ArticEnv(gym.Env):
         from ..render import Renderer
         if self._renderer is None:
             self._renderer = Renderer(self.task, human=self.render_mode == "human")
-        return self._renderer.draw(0)
+        frame = self._renderer.draw(0)
+        return None if self.render_mode == "human" else frame
 
     def close(self):
         if self._renderer is not None:

@@ -97,7 +97,7 @@ class SplitBrakeTask(ArticTask):
 
     def apply_action(self, a):
         st, p, c = self.state, self.params, self.cfg
-        delta, proj = self.driver.steer(st)
+        delta, proj = self.driver.steer(st, self.geo["axle"][:, 0])
         s_front = proj.s - self.driver.gains.preview_m
         start = np.isnan(self.brake_t0) & (s_front >= self.ep["brake_at_m"])
         self.brake_t0[start] = st.t[start]
