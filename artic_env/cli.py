@@ -68,6 +68,18 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+def cmd_train(args) -> int:
+    try:
+        from agents.train import train
+    except ImportError as e:  # pragma: no cover - the train extra is missing
+        print(f"artic: error: training needs the train extra (pip install -e '.[train]'): {e}", file=sys.stderr)
+        return 2
+    train(args.env_id, args.algo, config=args.config, timesteps=args.timesteps, seed=args.seed, out=args.out,
+          resume=args.resume, max_minutes=args.max_minutes, progress=not args.quiet,
+          command="artic " + " ".join(sys.argv[1:]))
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="artic", description="Articulated-vehicle dynamics and RL environments")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -83,6 +95,17 @@ def main(argv=None) -> int:
     p.add_argument("--plot", help="write a PNG of paths, articulation, tyre forces and roll here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_simulate)
+    p = sub.add_parser("train", help="train PPO or SAC (stable-baselines3) on an environment")
+    p.add_argument("env_id")
+    p.add_argument("--algo", choices=("ppo", "sac"), default="ppo")
+    p.add_argument("--config", help="hyperparameter YAML (default configs/agents/ALGO.yaml)")
+    p.add_argument("--timesteps", type=int)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", help="run folder (default runs/ENV_ALGO_sSEED_TIME)")
+    p.add_argument("--resume", help="continue the run in this folder (model.zip and vecnormalize.pkl)")
+    p.add_argument("--max-minutes", type=float, help="stop after this much wall time")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_train)
     args = ap.parse_args(argv)
     return args.func(args)
 

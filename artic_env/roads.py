@@ -102,11 +102,18 @@ class Route:
     """A dense polyline built from segments, with batched projection."""
 
     def __init__(self, segments: Sequence[Any], start=(0.0, 0.0), heading: float = 0.0, ds: float = 0.25,
-                 tail_m: float = 300.0, name: str = ""):
+                 tail_m: float = 300.0, name: str = "", lead_m: float = 0.0):
+        """``lead_m`` prepends a straight of that length behind the start (negative distances), so that
+        the units of a vehicle starting at the route's start project onto the route too."""
         self.segments = parse_segments(segments)
         self.name = name
         self.ds = ds
-        xs, ys, hs, ks = [np.array([start[0]])], [np.array([start[1]])], [np.array([heading])], [np.array([0.0])]
+        self.lead_m = float(lead_m)
+        n_lead = int(math.ceil(lead_m / ds)) if lead_m > 0 else 0
+        back = np.linspace(-n_lead * ds, 0.0, n_lead + 1) if n_lead else np.array([0.0])
+        xs = [start[0] + back * math.cos(heading)]
+        ys = [start[1] + back * math.sin(heading)]
+        hs, ks = [np.full(back.size, float(heading))], [np.zeros(back.size)]
         x0, y0, h0 = float(start[0]), float(start[1]), float(heading)
         self.segment_start_s = []
         s_acc = 0.0
@@ -122,8 +129,8 @@ class Route:
         self.heading = np.concatenate(hs)
         self.curvature = np.concatenate(ks)
         d = np.hypot(*np.diff(self.xy, axis=0).T)
-        self.s = np.concatenate([[0.0], np.cumsum(d)])
-        self.length = float(self.s[-1] - tail_m)  # without the tail
+        self.s = np.concatenate([[0.0], np.cumsum(d)]) - n_lead * ds
+        self.length = float(self.s[-1] - tail_m)  # from the start, without the tail
         self.end_xy = np.array([x0, y0])
 
     # -- queries ------------------------------------------------------------------------
@@ -162,7 +169,7 @@ class Route:
 
     def at(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position (.., 2), heading and curvature at distance ``s`` along the route."""
-        s = np.clip(np.asarray(s, dtype=float), 0.0, self.s[-1])
+        s = np.clip(np.asarray(s, dtype=float), self.s[0], self.s[-1])
         x = np.interp(s, self.s, self.xy[:, 0])
         y = np.interp(s, self.s, self.xy[:, 1])
         return np.stack([x, y], axis=-1), np.interp(s, self.s, self.heading), np.interp(s, self.s, self.curvature)
@@ -278,14 +285,30 @@ class RouteBatch:
         self.length[i] = route.length
         self.routes[i] = route
 
-    def project(self, pts: np.ndarray, hint: np.ndarray | None = None, back: int = 8, ahead: int = 40) -> Projection:
+    def project(self, pts: np.ndarray, hint: np.ndarray | None = None, back: int = 8, ahead: int = 40,
+                rows: np.ndarray | None = None) -> Projection:
         """Project one point per environment (N, 2). With ``hint`` only segments hint-back .. hint+ahead
-        are searched (the point moved little since the hint); without it the whole route."""
+        are searched (the point moved little since the hint); without it the whole route. ``rows``
+        restricts the query to those environments (``pts`` and ``hint`` then have one row per entry)."""
         pts = np.ascontiguousarray(pts, dtype=float)
         h = np.zeros(pts.shape[0], np.int64) if hint is None else np.ascontiguousarray(hint, dtype=np.int64)
-        s, lat, hd, k, idx = _project_kernel(self.xy, self.s, self.heading, self.curvature, pts, h, int(back),
-                                             int(ahead), hint is None)
+        arrs = (self.xy, self.s, self.heading, self.curvature) if rows is None else \
+            (self.xy[rows], self.s[rows], self.heading[rows], self.curvature[rows])
+        s, lat, hd, k, idx = _project_kernel(*arrs, pts, h, int(back), int(ahead), hint is None)
         return Projection(s, lat, hd, k, idx)
+
+    def project_tracked(self, pts: np.ndarray, hint: np.ndarray | None, reset: np.ndarray | None,
+                        back: int = 6, ahead: int = 14) -> Projection:
+        """Windowed projection around ``hint``; environments in ``reset`` (or all, without a hint) are
+        searched over the whole route first."""
+        N = pts.shape[0]
+        if hint is None:
+            hint = self.project(pts).index
+        elif reset is not None and np.any(reset):
+            r = np.nonzero(reset)[0]
+            hint = hint.copy()
+            hint[r] = self.project(pts[r], rows=r).index
+        return self.project(pts, hint, back=back, ahead=ahead)
 
     def curvature_at(self, s: np.ndarray) -> np.ndarray:
         """Curvature at distances ``s`` (N, M) along each environment's route."""
@@ -295,9 +318,9 @@ class RouteBatch:
         """Position (N, 2) and heading (N,) at distance ``s`` (N,) along each route."""
         s = np.asarray(s, float)
         N = s.shape[0]
-        big = self.s[:, -1].max() + 1.0
+        big = self.s[:, -1].max() - self.s[:, 0].min() + 1.0
         flat = (self.s + big * np.arange(N)[:, None]).ravel()
-        q = np.clip(s, 0, self.s[:, -1]) + big * np.arange(N)
+        q = np.clip(s, self.s[:, 0], self.s[:, -1]) + big * np.arange(N)
         idx = np.clip(np.searchsorted(flat, q), 1, flat.size - 1)
         i0 = idx - 1
         s0, s1 = flat[i0], flat[idx]

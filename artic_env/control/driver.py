@@ -58,15 +58,12 @@ class Driver:
         self.last = None
 
     def reset(self, state: State, mask=None) -> None:
-        """Locate the preview point on the route for the environments in ``mask``. Episodes start with
-        the front axle at the start of the route, so the search runs forward from there."""
+        """Locate the preview point on the route for the environments in ``mask`` (a whole-route
+        search for those; the others keep their position)."""
         pts = self._preview_point(state)
-        ahead = int(40 + self.gains.preview_m / 0.2)
-        proj = self.route.project(pts, np.zeros(len(pts), np.int64), back=0, ahead=ahead)
-        if self.hint is None or mask is None:
-            self.hint = proj.index
-        else:
-            self.hint = np.where(mask, proj.index, self.hint)
+        reset = np.ones(len(pts), bool) if (mask is None or self.hint is None) else np.asarray(mask, bool)
+        proj = self.route.project_tracked(pts, self.hint, reset, back=6, ahead=16)
+        self.hint = proj.index
         self.last = proj
 
     def _front_axle(self, state: State):

@@ -27,7 +27,8 @@ class NonFiniteStateError(FloatingPointError):
 
     def __init__(self, env: int, time: float, quantity: str, partial=None):
         self.env, self.time, self.quantity = env, time, quantity
-        super().__init__(f"non-finite state in environment {env} at t = {time:.3f} s: {quantity}")
+        super().__init__(f"non-finite state in environment {env} at t = {time:.3f} s: {quantity} "
+                         "(NaN, infinite or diverging; a smaller dt or more substeps may help)")
 
 
 @dataclass

@@ -570,16 +570,18 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
 
 @njit(cache=True, error_model="numpy")
 def first_non_finite(pos, yaw, roll, vel, omega, fz, tyre, hitch):
-    """(env, quantity code) of the first non-finite entry, or (-1, -1)."""
+    """(env, quantity code) of the first non-finite entry, or (-1, -1). A diverged integration (speeds
+    beyond 1000 m/s or rad/s, wheel speeds beyond 10^4 rad/s) counts as non-finite too: it is on its
+    way to overflow."""
     N = pos.shape[0]
     for n in range(N):
         if not np.isfinite(pos[n]).all():
             return n, 0
         if not (np.isfinite(yaw[n]).all() and np.isfinite(roll[n]).all()):
             return n, 1
-        if not np.isfinite(vel[n]).all():
+        if not np.isfinite(vel[n]).all() or np.abs(vel[n]).max() > 1e3:
             return n, 2
-        if not np.isfinite(omega[n]).all():
+        if not np.isfinite(omega[n]).all() or np.abs(omega[n]).max() > 1e4:
             return n, 3
         if not (np.isfinite(fz[n]).all() and np.isfinite(tyre[n]).all()):
             return n, 4

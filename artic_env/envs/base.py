@@ -279,10 +279,7 @@ class ArticTask:
         for i in range(self.U):
             for k, pt in enumerate((geo["cg"][:, i], geo["rear"][:, i])):
                 key = (i, k)
-                h = self._lane_hints.get(key)
-                # episodes start in line at the start of the route: points behind it project to segment 0
-                h = np.zeros(self.N, np.int64) if h is None else np.where(self._reset_flags, 0, h)
-                pr = self.routes.project(pt, h, back=6, ahead=14)
+                pr = self.routes.project_tracked(pt, self._lane_hints.get(key), self._reset_flags)
                 self._lane_hints[key] = pr.index
                 out[:, 2 * i + k] = pr.lateral
         return out

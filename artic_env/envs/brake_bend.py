@@ -120,7 +120,7 @@ class BrakeBendTask(ArticTask):
 
     def default_route(self):
         return Route([{"straight": {"length_m": 40.0}}, {"arc": {"radius_m": 200.0, "angle_deg": 90.0}}],
-                     ds=0.5, tail_m=100.0)
+                     ds=0.5, tail_m=100.0, lead_m=80.0)
 
     def sample_episode(self, rng):
         c = self.cfg
@@ -138,7 +138,7 @@ class BrakeBendTask(ArticTask):
         R = float(ep["radius"])
         ang = min(math.degrees(420.0 / R), 170.0) * float(ep["side"])
         return Route([{"straight": {"length_m": self.cfg["approach_m"]}}, {"arc": {"radius_m": R, "angle_deg": ang}}],
-                     ds=0.5, tail_m=100.0)
+                     ds=0.5, tail_m=100.0, lead_m=80.0)
 
     def on_reset(self, idx):
         self.brake_t0[idx] = np.nan

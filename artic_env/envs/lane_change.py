@@ -46,7 +46,7 @@ from .shells import ArticEnv, ArticVectorEnv
 
 class LaneChangeTask(ArticTask):
     env_id = "ArticLaneChange-v0"
-    route_capacity = 1400
+    route_capacity = 1800
 
     def setup(self):
         self.limits = self.params.axle[:, self.trailer_steer_axles, A_SMAX] if self.trailer_steer_axles else None
@@ -63,7 +63,7 @@ class LaneChangeTask(ArticTask):
 
     def default_route(self):
         return Route([{"straight": {"length_m": 40.0}}, {"lane-change": {"length_m": 70.0, "offset_m": 3.5}},
-                      {"straight": {"length_m": 200.0}}], ds=0.5, tail_m=100.0)
+                      {"straight": {"length_m": 200.0}}], ds=0.5, tail_m=100.0, lead_m=80.0)
 
     def sample_episode(self, rng):
         c = self.cfg
@@ -78,7 +78,7 @@ class LaneChangeTask(ArticTask):
         c = self.cfg
         return Route([{"straight": {"length_m": c["approach_m"]}},
                       {"lane-change": {"length_m": float(ep["length"]), "offset_m": float(ep["offset"])}},
-                      {"straight": {"length_m": c["exit_m"]}}], ds=0.5, tail_m=100.0)
+                      {"straight": {"length_m": c["exit_m"]}}], ds=0.5, tail_m=100.0, lead_m=80.0)
 
     def on_reset(self, idx):
         self.peak[idx] = 0.0

@@ -48,7 +48,7 @@ from .shells import ArticEnv, ArticVectorEnv
 
 class SplitBrakeTask(ArticTask):
     env_id = "ArticSplitBrake-v0"
-    route_capacity = 1400
+    route_capacity = 1800
 
     def setup(self):
         self.brake_t0 = np.full(self.N, np.nan)
@@ -65,7 +65,7 @@ class SplitBrakeTask(ArticTask):
         return 2 + self.U + 2 * self.C + 2 * self.A + 2 + 1 + 2
 
     def default_route(self):
-        return Route([{"straight": {"length_m": 500.0}}], ds=0.5, tail_m=100.0)
+        return Route([{"straight": {"length_m": 500.0}}], ds=0.5, tail_m=100.0, lead_m=80.0)
 
     def sample_episode(self, rng):
         c = self.cfg

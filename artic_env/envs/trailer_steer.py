@@ -60,7 +60,7 @@ ROUTE_KINDS = ("roundabout", "pbs-turn", "s-bend", "random")
 
 class TrailerSteerTask(ArticTask):
     env_id = "ArticTrailerSteer-v0"
-    route_capacity = 1400
+    route_capacity = 2000
 
     def setup(self):
         if not self.trailer_steer_axles:
@@ -81,7 +81,7 @@ class TrailerSteerTask(ArticTask):
 
     def default_route(self):
         return Route([{"straight": {"length_m": 20.0}}, {"arc": {"radius_m": 15.0, "angle_deg": 90.0}}],
-                     ds=0.5, tail_m=60.0)
+                     ds=0.5, tail_m=60.0, lead_m=80.0)
 
     def sample_episode(self, rng):
         c = self.cfg
@@ -111,7 +111,7 @@ class TrailerSteerTask(ArticTask):
         else:
             segs += [{"arc": {"radius_m": float(r), "angle_deg": float(a)}} for r, a in zip(ep["rand_r"], ep["rand_a"])]
         segs.append({"straight": {"length_m": c["exit_m"]}})
-        return Route(segs, ds=0.5, tail_m=60.0)
+        return Route(segs, ds=0.5, tail_m=60.0, lead_m=80.0)
 
     def on_reset(self, idx):
         self.failed[idx] = False

@@ -1,0 +1,32 @@
+# PPO hyperparameters per environment (rl-baselines3-zoo style). `artic train ENV --algo ppo` reads the
+# section of its env id; --config points to another file of this shape.
+ArticBrakeBend-v0:
+  n_envs: 64
+  timesteps: 6000000
+  normalize: {norm_obs: true, norm_reward: true, gamma: 0.99}
+  policy: MlpPolicy
+  policy_kwargs: {net_arch: [128, 128]}
+  n_steps: 128
+  batch_size: 1024
+  n_epochs: 5
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  env_kwargs: {}
+ArticTrailerSteer-v0:
+  n_envs: 64
+  timesteps: 6000000
+  normalize: {norm_obs: true, norm_reward: true, gamma: 0.99}
+  policy: MlpPolicy
+  policy_kwargs: {net_arch: [128, 128]}
+  n_steps: 128
+  batch_size: 1024
+  n_epochs: 5
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  env_kwargs: {}

@@ -1,0 +1,32 @@
+# SAC hyperparameters per environment. SAC trains on far fewer steps than PPO (about 100-150 env-steps/s
+# on 2 cores, bound by gradient updates), so its budget is stated in timesteps here.
+ArticBrakeBend-v0:
+  n_envs: 8
+  timesteps: 150000
+  normalize: {norm_obs: true, norm_reward: false, gamma: 0.99}
+  policy: MlpPolicy
+  policy_kwargs: {net_arch: [128, 128]}
+  learning_rate: 3.0e-4
+  buffer_size: 300000
+  batch_size: 256
+  learning_starts: 5000
+  train_freq: 8
+  gradient_steps: 2
+  gamma: 0.99
+  tau: 0.005
+  env_kwargs: {}
+ArticTrailerSteer-v0:
+  n_envs: 8
+  timesteps: 150000
+  normalize: {norm_obs: true, norm_reward: false, gamma: 0.99}
+  policy: MlpPolicy
+  policy_kwargs: {net_arch: [128, 128]}
+  learning_rate: 3.0e-4
+  buffer_size: 300000
+  batch_size: 256
+  learning_starts: 5000
+  train_freq: 8
+  gradient_steps: 2
+  gamma: 0.99
+  tau: 0.005
+  env_kwargs: {}
