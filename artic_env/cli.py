@@ -80,6 +80,16 @@ def cmd_train(args) -> int:
     return 0
 
 
+def cmd_evaluate(args) -> int:
+    from agents.evaluate import run
+    try:
+        run(args.env_id, args.controller, args.episodes, args.seed, args.json, args.plot)
+    except (ValueError, FileNotFoundError) as e:
+        print(f"artic: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="artic", description="Articulated-vehicle dynamics and RL environments")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -106,6 +116,15 @@ def main(argv=None) -> int:
     p.add_argument("--max-minutes", type=float, help="stop after this much wall time")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)
+    p = sub.add_parser("evaluate", help="evaluate controllers on a fixed set of episodes")
+    p.add_argument("env_id")
+    p.add_argument("--controller", action="append", required=True,
+                   help="driver, ebs, esc, unsteered, path-following, or a model .zip (repeatable)")
+    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", help="write the metrics here")
+    p.add_argument("--plot", help="write trajectories and time histories of a few episodes here")
+    p.set_defaults(func=cmd_evaluate)
     args = ap.parse_args(argv)
     return args.func(args)
 

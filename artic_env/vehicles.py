@@ -122,6 +122,7 @@ class Vehicle:
     units: tuple[Unit, ...]
     couplings: tuple[Coupling, ...]
     max_drive_torque_Nm: float  # total at the driven wheels
+    max_drive_power_W: float  # total at the driven wheels: the torque falls as P / omega at speed
     tyre_model: str = "brush"  # brush (Fancher/Dugoff combined slip) or linear
     path: str = "<dict>"
 
@@ -182,7 +183,7 @@ class Vehicle:
 # Loading and validation
 # ---------------------------------------------------------------------------------------
 _TOP_KEYS = {"name", "description", "source", "tyres", "units", "couplings", "max_drive_torque_Nm",
-             "tyre_model"}
+             "max_drive_power_W", "tyre_model"}
 
 
 def _err(path: str, where: str, msg: str) -> VehicleConfigError:
@@ -413,7 +414,7 @@ def vehicle_from_dict(data: Mapping[str, Any], path: str = "<dict>") -> Vehicle:
     for k in data:
         if k not in _TOP_KEYS:
             raise _err(path, k, f"unknown key (allowed: {', '.join(sorted(_TOP_KEYS))})")
-    for k in ("name", "source", "tyres", "units", "couplings", "max_drive_torque_Nm"):
+    for k in ("name", "source", "tyres", "units", "couplings", "max_drive_torque_Nm", "max_drive_power_W"):
         if k not in data:
             raise _err(path, k, "missing required field")
     tyres_raw = data["tyres"]
@@ -439,6 +440,7 @@ def vehicle_from_dict(data: Mapping[str, Any], path: str = "<dict>") -> Vehicle:
         units=units,
         couplings=couplings,
         max_drive_torque_Nm=_num(data, "max_drive_torque_Nm", path, "", lo=0.0, lo_open=True, hi=1e6),
+        max_drive_power_W=_num(data, "max_drive_power_W", path, "", lo=0.0, lo_open=True, hi=5e6),
         tyre_model=_str(data, "tyre_model", path, "", ("brush", "linear"), default="brush"),
         path=path,
     )

@@ -1,40 +1,60 @@
-"""Classical stability controllers acting through the environments' action spaces (batched).
+"""Classical controllers acting through the environments' action spaces (batched).
 
-Each is a small object: ``ctrl = EBS(env)``, ``action = ctrl(obs)``, ``ctrl.reset(mask)`` at episode
-starts. They read only the observation, as a learned policy would.
+Each is a small object built from an environment: ``ctrl = make_controller("ebs", env)``, then
+``action = ctrl(obs)`` for a batch of observations (N, n); ``ctrl.reset(mask)`` at episode starts.
+
+- ``driver``: no assistance (zero action): the plain driver, pedal straight to the brakes, unsteered
+  trailer axles.
+- ``ebs``: electronic braking system, wheel-slip control of every brake group (ArticBrakeBend,
+  ArticSplitBrake).
+- ``esc``: ``ebs`` plus yaw and articulation feedback: selective braking that takes brake off the
+  tractor's drive axle when the combination folds (jack-knife) and off the trailers when they swing
+  out, and a steer correction towards the route's yaw rate (ArticBrakeBend, ArticSplitBrake).
+- ``unsteered``: trailer axles straight (ArticTrailerSteer, ArticLaneChange).
+- ``path-following``: seed 001's trailer steering law (ArticTrailerSteer, ArticLaneChange).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from ..dynamics.params import A_SMAX
+from .trailer_steering import PathFollowing as _PathFollowingLaw
+
+
+def _task(env):
+    e = env
+    while not hasattr(e, "task") and hasattr(e, "env"):
+        e = e.env
+    return e.task if hasattr(e, "task") else e.unwrapped.task
+
 
 class PlainDriver:
-    """No assistance: zero action (the driver's pedal goes straight to the brakes)."""
+    """No assistance: zero action."""
 
     name = "driver"
 
     def __init__(self, env):
-        self.shape = env.action_space.shape
+        self.n = _task(env).action_size
 
     def reset(self, mask=None):
         pass
 
     def __call__(self, obs):
-        return np.zeros((np.shape(obs)[0],) + tuple(self.shape[-1:]), dtype=np.float32)
+        return np.zeros((np.atleast_2d(obs).shape[0], self.n), dtype=np.float32)
 
 
 class EBS:
-    """Electronic braking system: wheel-slip control per brake group. An integral controller moves each
-    group's brake multiplier m (action = m - 1) so that the group's mean slip approaches ``target``
-    (about -0.12: braking near the peak of the force curve while keeping lateral grip); a group
-    slipping less than the target gets the full driver demand."""
+    """Wheel-slip control per brake group: an integral controller moves each group's brake multiplier
+    m (action = m - 1) so that the group's mean slip approaches ``target`` (about -0.12: braking near the
+    top of the force curve while keeping lateral grip); a group slipping less gets the full demand."""
 
     name = "ebs"
 
     def __init__(self, env, target: float = -0.12, gain: float = 2.0):
-        task = env.unwrapped.task if hasattr(env, "unwrapped") else env.task
+        task = _task(env)
+        if not hasattr(task, "obs_slices") or "group_slip" not in task.obs_slices:
+            raise ValueError(f"{self.name} needs an environment with brake groups (ArticBrakeBend, ArticSplitBrake)")
         self.slip = task.obs_slices["group_slip"]
-        self.first = self.slip.start - 0
         self.n = task.G
         self.target = target
         self.gain = gain
@@ -42,17 +62,93 @@ class EBS:
 
     def reset(self, mask=None):
         if self.m is not None:
-            if mask is None:
-                self.m[:] = 1.0
-            else:
-                self.m[np.asarray(mask)] = 1.0
+            self.m[slice(None) if mask is None else np.asarray(mask)] = 1.0
+
+    def modulation(self, obs):
+        if self.m is None or self.m.shape[0] != obs.shape[0]:
+            self.m = np.ones((obs.shape[0], self.n))
+        self.m = np.clip(self.m + self.gain * (obs[:, self.slip] - self.target), 0.0, 1.0)
+        return self.m
 
     def __call__(self, obs):
         obs = np.atleast_2d(obs)
-        if self.m is None or self.m.shape[0] != obs.shape[0]:
-            self.m = np.ones((obs.shape[0], self.n))
-        slip = obs[:, self.slip]
-        self.m = np.clip(self.m + self.gain * (slip - self.target), 0.0, 1.0)
         a = np.zeros((obs.shape[0], 1 + self.n), dtype=np.float32)
-        a[:, 1:] = self.m - 1.0
+        a[:, 1:] = self.modulation(obs) - 1.0
         return a
+
+
+class ESC(EBS):
+    """EBS plus stability feedback. The articulation rate (tractor yaw rate minus trailer yaw rate) tells
+    which way the combination is folding: folding faster than the bend asks for (jack-knife: the tractor
+    yaws into the trailer) takes brake off the tractor's drive axle; the trailer swinging out takes brake
+    off the trailers. The steer correction counters the tractor's yaw-rate error against the route."""
+
+    name = "esc"
+
+    def __init__(self, env, art_gain: float = 4.0, steer_gain: float = 2.0, **kw):
+        super().__init__(env, **kw)
+        task = _task(env)
+        sl = task.obs_slices
+        self.art = sl["articulation"]
+        self.art_rate = sl["articulation_rate"]
+        self.yaw_rate = sl["yaw_rate"]
+        self.speed = sl["speed"]
+        self.lane = sl["lane"]
+        self.curv = sl.get("curvature")
+        self.groups = task.G
+        self.per_wheel = task.G == 2 * task.A and task.env_id == "ArticSplitBrake-v0"
+        self.art_gain = art_gain
+        self.steer_gain = steer_gain
+
+    def __call__(self, obs):
+        obs = np.atleast_2d(obs)
+        m = self.modulation(obs).copy()
+        a = np.zeros((obs.shape[0], 1 + self.n), dtype=np.float32)
+        if obs[:, self.art_rate].shape[1] and not self.per_wheel:
+            rate = obs[:, self.art_rate][:, 0] * 0.5 + obs[:, self.art][:, 0] * 0.5 * 0.5  # rad/s, with a lead
+            fold = np.clip(self.art_gain * np.abs(rate), 0.0, 1.0)
+            r_tractor = obs[:, self.yaw_rate][:, 0]
+            jack = np.sign(rate) == np.sign(r_tractor + 1e-9)  # the tractor turns further into the trailer
+            m[:, 1] = np.where(jack, m[:, 1] * (1.0 - fold), m[:, 1])  # drive axle(s)
+            m[:, 2:] = np.where(jack[:, None], m[:, 2:], m[:, 2:] * (1.0 - fold[:, None]))
+        u = obs[:, self.speed][:, 0] * 25.0
+        r = obs[:, self.yaw_rate][:, 0] * 0.5
+        kappa = obs[:, self.curv][:, 0] / 100.0 if self.curv is not None else 0.0
+        a[:, 0] = np.clip(self.steer_gain * (u * kappa - r) - 0.3 * obs[:, self.lane][:, 0], -1.0, 1.0)
+        a[:, 1:] = m - 1.0
+        return a
+
+
+class Unsteered(PlainDriver):
+    name = "unsteered"
+
+
+class PathFollowingController:
+    """Seed 001's path-following trailer steering law, as normalised actions (reads the task's state:
+    the law needs the recorded fifth-wheel path)."""
+
+    name = "path-following"
+
+    def __init__(self, env, gain: float = 0.5):
+        self.task = _task(env)
+        if not self.task.trailer_steer_axles:
+            raise ValueError("path-following needs steerable trailer axles")
+        self.law = _PathFollowingLaw(self.task.params, gain=gain)
+        self.limits = self.task.params.axle[:, self.task.trailer_steer_axles, A_SMAX]
+
+    def reset(self, mask=None):
+        pass
+
+    def __call__(self, obs):
+        cmd = self.law(self.task.state, self.task.trail)
+        return (cmd[:, self.task.trailer_steer_axles] / self.limits).astype(np.float32)
+
+
+CONTROLLERS = {"driver": PlainDriver, "ebs": EBS, "esc": ESC, "unsteered": Unsteered,
+               "path-following": PathFollowingController}
+
+
+def make_controller(name: str, env, **kw):
+    if name not in CONTROLLERS:
+        raise ValueError(f"unknown controller {name!r}; built in: {', '.join(CONTROLLERS)} (or a .zip model)")
+    return CONTROLLERS[name](env, **kw)

@@ -27,8 +27,8 @@ NA = 15
 C_XF, C_XR, C_Z, C_KROLL, C_VERT = range(5)
 NC = 5
 # misc per environment
-M_GRADE, M_CAMBER, M_VLOW, M_TAUFZ, M_MAXDRIVE = range(5)
-NM = 5
+M_GRADE, M_CAMBER, M_VLOW, M_TAUFZ, M_MAXDRIVE, M_MAXPOWER = range(6)
+NM = 6
 
 TYRE_MODELS = {"brush": 0, "linear": 1}
 
@@ -203,6 +203,7 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
     misc[:, M_VLOW] = v_low
     misc[:, M_TAUFZ] = tau_fz
     misc[:, M_MAXDRIVE] = [v.max_drive_torque_Nm for v in vehicles]
+    misc[:, M_MAXPOWER] = [v.max_drive_power_W for v in vehicles]
     fcv = np.array([0] + [1 if c.carries_load else 0 for c in v0.couplings], dtype=np.int64)
     p = Params(v0, np.stack(units), np.stack(axles), np.stack(coups), np.zeros((N, v0.n_axles, 2)), misc,
                np.stack(uminvs), np.stack(usups), axle_unit, fcv, TYRE_MODELS[v0.tyre_model], list(vehicles))

@@ -33,7 +33,8 @@ matrices) and solving the 2C x 2C system for the coupling forces: one formulatio
 
 Wheels, tyres and loads
 -----------------------
-Wheel spin I_w omega' = T_drive - T_brake sign(omega) - R F_x. The brake is Coulomb friction: a wheel
+Wheel spin I_w omega' = T_drive - T_brake sign(omega) - R F_x, the drive torque shared equally by the
+driven wheels and limited by the engine power (|T| <= P / |omega|). The brake is Coulomb friction: a wheel
 whose net torque cannot overcome its brake stays locked at omega = 0 (no chatter). Tyre forces come
 from :mod:`artic_env.tyres`. Normal loads: static loads for any axle layout (each axle group shares
 equally, seed 001 eqs 18-21 generalised by a compliance solution per unit: F_e = alpha + beta x_e
@@ -61,7 +62,7 @@ from numba import njit
 from ..tyres import tyre_force, wheel_slips
 from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_SMAX, A_SRATE,
                      A_TBMAX, A_X, A_XS, C_KROLL, C_VERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE,
-                     M_MAXDRIVE, M_TAUFZ, M_VLOW, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
+                     M_MAXDRIVE, M_MAXPOWER, M_TAUFZ, M_VLOW, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
 
 # tyre diagnostics stored per wheel (last substep): forces in the wheel frame, practical slip
 # (omega R - u)/max(|u|, v_low), slip angle, quasi-static and used normal load
@@ -342,6 +343,16 @@ def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, 
 
 
 @njit(cache=True, error_model="numpy")
+def _drive_torque(total, share, power, omega):
+    """The wheel's share of the drive torque, limited by the engine power: |T| <= share P / |omega|."""
+    t = total * share
+    if share > 0.0 and abs(omega) > 1e-6:
+        lim = share * power / abs(omega)
+        t = min(max(t, -lim), lim)
+    return t
+
+
+@njit(cache=True, error_model="numpy")
 def _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model):
     sx, sy = wheel_slips(uw, vw, om, R, vlow)
     return tyre_force(model, sx, sy, fz, mu, cs, ca)
@@ -459,7 +470,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                 for s in range(2):
                     tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
                     om_new, fxn, fyn = _wheel_implicit(
-                        omega[n, a, s], td * ax[a, A_DRIVE], tb, fx[a, s], fy[a, s], uw[a, s], vw[a, s], R, Iw, h,
+                        omega[n, a, s], _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[n, a, s]), tb, fx[a, s], fy[a, s], uw[a, s], vw[a, s], R, Iw, h,
                         fz[n, a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA], vlow, model)
                     omega[n, a, s] = om_new
                     fx[a, s] = fxn
@@ -564,7 +575,8 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
             R = ax[a, A_R]
             tb = min(max(brake[a, s], 0.0), ax[a, A_TBMAX])
             sg = 1.0 if omega[a, s] > 0 else (-1.0 if omega[a, s] < 0 else 0.0)
-            out[ow + 2 * a + s] = (td * ax[a, A_DRIVE] - tb * sg - R * fx[a, s]) / ax[a, A_IW]
+            tw = _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[a, s])
+            out[ow + 2 * a + s] = (tw - tb * sg - R * fx[a, s]) / ax[a, A_IW]
             out[ow + 2 * A + 2 * a + s] = (max(qs[a, s], 0.0) - fz[a, s]) / ms[M_TAUFZ]
 
 

@@ -55,6 +55,17 @@ class SplitBrakeTask(ArticTask):
         self.pedal = np.zeros(self.N)
         self.held = np.zeros(self.N)
         self.tractor_wheels = [(a, s) for a in range(self.A) if self.params.axle_unit[a] == 0 for s in (0, 1)]
+        self.G = 2 * self.A  # every wheel is its own brake group here
+
+    @property
+    def obs_slices(self) -> dict:
+        sizes = [("speed", 2), ("yaw_rate", self.U), ("articulation", self.C), ("articulation_rate", self.C),
+                 ("group_slip", 2 * self.A), ("lane", 2), ("driver", 1), ("accel", 2)]
+        out, k = {}, 0
+        for name, n in sizes:
+            out[name] = slice(k, k + n)
+            k += n
+        return out
 
     @property
     def action_size(self):

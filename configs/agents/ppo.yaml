@@ -2,7 +2,11 @@
 # section of its env id; --config points to another file of this shape.
 ArticBrakeBend-v0:
   n_envs: 64
-  timesteps: 6000000
+  timesteps: 10000000
+  max_minutes: 25
+  eval_freq: 250000
+  eval_episodes: 64
+  checkpoint_freq: 1000000
   normalize: {norm_obs: true, norm_reward: true, gamma: 0.99}
   policy: MlpPolicy
   policy_kwargs: {net_arch: [128, 128]}
@@ -17,7 +21,11 @@ ArticBrakeBend-v0:
   env_kwargs: {}
 ArticTrailerSteer-v0:
   n_envs: 64
-  timesteps: 6000000
+  timesteps: 10000000
+  max_minutes: 25
+  eval_freq: 250000
+  eval_episodes: 32
+  checkpoint_freq: 1000000
   normalize: {norm_obs: true, norm_reward: true, gamma: 0.99}
   policy: MlpPolicy
   policy_kwargs: {net_arch: [128, 128]}

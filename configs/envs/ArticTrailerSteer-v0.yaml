@@ -9,7 +9,7 @@ params:
   speed_kmh: [5.0, 15.0]
   mu: [0.1, 0.8]                # seed 001: 0.1 .. 0.8
   camber_deg: [-3.0, 3.0]       # positive falling to the right
-  grade_deg: [-3.0, 3.0]
+  grade_deg: [-2.0, 2.0]        # steeper uphill grades at mu 0.1 exceed the drive axle's grip
   approach_m: 20.0
   roundabout_radius_m: [11.5, 20.0]   # front axle centre; 11.475 puts the outer front wheel on 12.5 m
   roundabout_sweep_deg: 450.0

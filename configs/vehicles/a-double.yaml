@@ -41,6 +41,7 @@ source: |
   60000 N m (115 kN, about 1.9 m/s^2 at 60 t; traction-limited to about 82 kN at mu 0.8 on the 10.4 t
   drive tandem).
 max_drive_torque_Nm: 60000
+max_drive_power_W: 400000   # engine power at the driven wheels: bounds wheel spin (T <= P / omega)
 tyre_model: brush
 tyres:
   steer:

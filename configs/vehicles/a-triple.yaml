@@ -34,6 +34,7 @@ source: |
   mu 0.8 on every axle. max_drive_torque_Nm: 70000 N m at the wheels (135 kN, about 1.2 m/s^2 at 115.5 t),
   close to the traction limit at mu 0.8 on the 16.5 t drive tandem (130 kN).
 max_drive_torque_Nm: 70000
+max_drive_power_W: 450000   # engine power at the driven wheels: bounds wheel spin (T <= P / omega)
 tyre_model: brush
 tyres:
   steer:

@@ -31,6 +31,7 @@ source: |
   max_drive_torque_Nm: 60000 N m at the wheels (115 kN, about 1.9 m/s^2 at 62.5 t), just below the
   traction limit at mu 0.8 on the 16.3 t drive tandem (128 kN).
 max_drive_torque_Nm: 60000
+max_drive_power_W: 450000   # engine power at the driven wheels: bounds wheel spin (T <= P / omega)
 tyre_model: brush
 tyres:
   steer:

@@ -32,6 +32,7 @@ source: |
   centred on its CG (a uniform 4.4 x 1.9 m box has about Table I's Izz) and 1.90 m wide, on a 2.8 m
   drawbar.
 max_drive_torque_Nm: 1400
+max_drive_power_W: 60000   # engine power at the driven wheels: bounds wheel spin (T <= P / omega)
 tyre_model: linear
 tyres:
   car:

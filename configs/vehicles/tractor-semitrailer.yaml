@@ -17,6 +17,7 @@ source: |
   Tyres: cornering stiffness normalised by load (REFERENCES.md: about 7.4 per rad at light load,
   lower at full load): 5.5 per rad steer, 6.5 per rad drive and trailer; longitudinal 8 per unit slip.
 max_drive_torque_Nm: 40000
+max_drive_power_W: 330000   # engine power at the driven wheels: bounds wheel spin (T <= P / omega)
 tyre_model: brush
 tyres:
   steer:
