@@ -14,3 +14,12 @@ def test_validation_notebook_executes(tmp_path):
     assert "unsteered" in text and "path-following" in text
     assert "jack-knife True" in text and "jack-knife False" in text
     assert not any(o.get("output_type") == "error" for c in nb.cells for o in c.get("outputs", []))
+
+
+def test_training_notebook_executes_on_a_tiny_budget(tmp_path, monkeypatch):
+    monkeypatch.setenv("ARTIC_NB_TIMESTEPS", "2000")
+    nb = nbformat.read(NB.parent / "train_evaluate.ipynb", as_version=4)
+    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    text = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
+    assert "success" in text and "driver" in text and "ebs" in text
+    assert not any(o.get("output_type") == "error" for c in nb.cells for o in c.get("outputs", []))
