@@ -17,6 +17,7 @@ from numba import njit
 
 from .dynamics import T_FZQS, State, articulation
 from .dynamics.params import Params
+from .roads import closest_on_polyline
 
 
 class PathHistory:
@@ -149,31 +150,8 @@ def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
         last = count[n] - 2  # last valid segment
         lo = 0 if full else min(max(hint[n] - back, 0), max(last, 0))
         hi = last if full else min(hint[n] + ahead, last)
-        best = 1e300
-        bj = lo
-        bt = 0.0
-        px = pts[n, 0]
-        py = pts[n, 1]
-        for j in range(lo, hi + 1):
-            ax = buf[n, j, 0]
-            ay = buf[n, j, 1]
-            dx = buf[n, j + 1, 0] - ax
-            dy = buf[n, j + 1, 1] - ay
-            L2 = max(dx * dx + dy * dy, 1e-12)
-            t = min(max(((px - ax) * dx + (py - ay) * dy) / L2, 0.0), 1.0)
-            ex = px - (ax + t * dx)
-            ey = py - (ay + t * dy)
-            d2 = ex * ex + ey * ey
-            if d2 < best:
-                best = d2
-                bj = j
-                bt = t
-        dx = buf[n, bj + 1, 0] - buf[n, bj, 0]
-        dy = buf[n, bj + 1, 1] - buf[n, bj, 1]
-        ex = px - (buf[n, bj, 0] + bt * dx)
-        ey = py - (buf[n, bj, 1] + bt * dy)
-        cr = dx * ey - dy * ex
-        left[n] = (1.0 if cr > 0 else (-1.0 if cr < 0 else 0.0)) * math.sqrt(best)
+        bj, bt, d2, sg = closest_on_polyline(buf, n, lo, hi + 1, pts[n, 0], pts[n, 1])
+        left[n] = sg * math.sqrt(d2)
         # heading blended between neighbouring chords so that it varies smoothly along the trail
         c = count[n]
         hj = _seg_heading(buf, n, bj, c)

@@ -188,6 +188,33 @@ def route_from_spec(spec: Any, name: str = "") -> Route:
 
 
 @njit(cache=True, error_model="numpy")
+def closest_on_polyline(xy, n, lo, hi, px, py):
+    """Closest point to (px, py) on segments lo .. hi-1 of polyline ``xy[n]``: (segment, fraction along
+    it, squared distance, signed side: +1 left of the direction of travel, -1 right, 0 on it)."""
+    best = 1e300
+    bj = lo
+    bt = 0.0
+    for j in range(lo, hi):
+        ax = xy[n, j, 0]
+        ay = xy[n, j, 1]
+        dx = xy[n, j + 1, 0] - ax
+        dy = xy[n, j + 1, 1] - ay
+        L2 = max(dx * dx + dy * dy, 1e-12)
+        t = min(max(((px - ax) * dx + (py - ay) * dy) / L2, 0.0), 1.0)
+        ex = px - (ax + t * dx)
+        ey = py - (ay + t * dy)
+        d2 = ex * ex + ey * ey
+        if d2 < best:
+            best = d2
+            bj = j
+            bt = t
+    dx = xy[n, bj + 1, 0] - xy[n, bj, 0]
+    dy = xy[n, bj + 1, 1] - xy[n, bj, 1]
+    cr = dx * (py - (xy[n, bj, 1] + bt * dy)) - dy * (px - (xy[n, bj, 0] + bt * dx))
+    return bj, bt, best, (1.0 if cr > 0 else (-1.0 if cr < 0 else 0.0))
+
+
+@njit(cache=True, error_model="numpy")
 def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
     """Closest point of each environment's polyline to its query point (windowed around hint unless
     ``full``). Returns s, signed lateral offset (left +), heading, curvature, segment index."""
@@ -200,33 +227,8 @@ def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
     for n in range(N):
         lo = 0 if full else max(hint[n] - back, 0)
         hi = K - 1 if full else min(hint[n] + ahead, K - 1)
-        best = 1e300
-        bj = lo
-        bt = 0.0
-        px = pts[n, 0]
-        py = pts[n, 1]
-        for j in range(lo, hi):
-            ax = xy[n, j, 0]
-            ay = xy[n, j, 1]
-            dx = xy[n, j + 1, 0] - ax
-            dy = xy[n, j + 1, 1] - ay
-            L2 = max(dx * dx + dy * dy, 1e-12)
-            t = ((px - ax) * dx + (py - ay) * dy) / L2
-            t = min(max(t, 0.0), 1.0)
-            ex = px - (ax + t * dx)
-            ey = py - (ay + t * dy)
-            d2 = ex * ex + ey * ey
-            if d2 < best:
-                best = d2
-                bj = j
-                bt = t
-        dx = xy[n, bj + 1, 0] - xy[n, bj, 0]
-        dy = xy[n, bj + 1, 1] - xy[n, bj, 1]
-        ex = px - (xy[n, bj, 0] + bt * dx)
-        ey = py - (xy[n, bj, 1] + bt * dy)
-        cr = dx * ey - dy * ex
-        sg = 1.0 if cr > 0 else (-1.0 if cr < 0 else 0.0)
-        lat[n] = sg * math.sqrt(best)
+        bj, bt, d2, sg = closest_on_polyline(xy, n, lo, hi, pts[n, 0], pts[n, 1])
+        lat[n] = sg * math.sqrt(d2)
         s_out[n] = s[n, bj] + bt * (s[n, bj + 1] - s[n, bj])
         h_out[n] = hd[n, bj] + bt * (hd[n, bj + 1] - hd[n, bj])
         k_out[n] = kappa[n, bj + 1]

@@ -30,7 +30,7 @@ from .control.trailer_steering import STEERING_LAWS, make_trailer_steering
 from .dynamics.params import A_SMAX, U_M, build_params
 from .metrics import PathHistory, jackknife_flags, ltr, rollover_flags
 from .roads import Route, RouteError, route_from_spec
-from .vehicles import CONFIG_DIR, Vehicle, VehicleConfigError, load_vehicle
+from .vehicles import CONFIG_DIR, Vehicle, VehicleConfigError, load_vehicle, resolve_config_path
 
 SCENARIO_DIR = CONFIG_DIR / "scenarios"
 DEFAULTS_FILE = SCENARIO_DIR / "_defaults.yaml"
@@ -107,16 +107,7 @@ def _substitute(node: Any, params: Mapping[str, Any], used: set, where: str) -> 
 
 
 def resolve_scenario_path(name_or_path: str | os.PathLike) -> Path:
-    s = str(name_or_path)
-    p = Path(s)
-    if p.suffix in (".yaml", ".yml") or os.sep in s:
-        if not p.exists():
-            raise ScenarioError(f"{s}: no such scenario file")
-        return p
-    cand = SCENARIO_DIR / f"{s}.yaml"
-    if not cand.exists():
-        raise ScenarioError(f"unknown scenario {s!r}; available: {', '.join(list_scenarios())}")
-    return cand
+    return resolve_config_path(name_or_path, SCENARIO_DIR, "scenario", list_scenarios(), ScenarioError)
 
 
 def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] | None = None) -> Scenario:

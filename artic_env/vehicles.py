@@ -452,17 +452,23 @@ def list_vehicles() -> list[str]:
     return sorted(p.stem for p in VEHICLE_DIR.glob("*.yaml"))
 
 
-def resolve_vehicle_path(name_or_path: str | os.PathLike) -> Path:
+def resolve_config_path(name_or_path: str | os.PathLike, folder: Path, kind: str, names: list[str],
+                        error=ValueError) -> Path:
+    """A built-in config by name (``folder/NAME.yaml``) or a YAML path; ``error`` names what is wrong."""
     s = str(name_or_path)
     p = Path(s)
     if p.suffix in (".yaml", ".yml") or os.sep in s:
         if not p.exists():
-            raise VehicleConfigError(f"{s}: no such vehicle file")
+            raise error(f"{s}: no such {kind} file")
         return p
-    cand = VEHICLE_DIR / f"{s}.yaml"
+    cand = folder / f"{s}.yaml"
     if not cand.exists():
-        raise VehicleConfigError(f"unknown vehicle {s!r}; built in: {', '.join(list_vehicles())}")
+        raise error(f"unknown {kind} {s!r}; built in: {', '.join(names)}")
     return cand
+
+
+def resolve_vehicle_path(name_or_path: str | os.PathLike) -> Path:
+    return resolve_config_path(name_or_path, VEHICLE_DIR, "vehicle", list_vehicles(), VehicleConfigError)
 
 
 def load_vehicle_dict(name_or_path: str | os.PathLike) -> tuple[dict, str]:

@@ -28,6 +28,7 @@ from ..roads import Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
+FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover")
 
 
 def load_env_config(env_id: str) -> dict:
@@ -262,6 +263,18 @@ class ArticTask:
             "max_articulation_deg": self.max_art.max(axis=1) if self.C else np.zeros(self.N),
             "max_offtracking_m": self.max_off.max(axis=1) if self.U > 1 else np.zeros(self.N),
         }
+
+    def lane_failures(self, info: dict) -> np.ndarray:
+        """Failure code per environment (index into FAILURES): a jack-knife or rollover, else the tractor
+        leaving the lane, else a trailer leaving it first (trailer swing); 0 when none."""
+        out = np.abs(self.unit_lane_errors()) > self.cfg["lane_half_width_m"]
+        tractor_out = out[:, :2].any(axis=1)
+        fail = np.zeros(self.N, np.int64)
+        fail[tractor_out] = FAILURES.index("left_lane")
+        fail[out[:, 2:].any(axis=1) & ~tractor_out] = FAILURES.index("trailer_swing")
+        fail[info["jackknife"]] = FAILURES.index("jackknife")
+        fail[info["rollover"]] = FAILURES.index("rollover")
+        return fail
 
     # -- observation helpers -------------------------------------------------------------------
     def route_errors(self):

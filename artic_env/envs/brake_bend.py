@@ -70,10 +70,9 @@ from .. import dynamics as dyn
 from ..control.driver import BrakeProfile
 from ..dynamics.params import A_TBMAX, A_X, G
 from ..roads import Route
-from .base import ArticTask
+from .base import FAILURES, ArticTask
 from .shells import ArticEnv, ArticVectorEnv
 
-FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover")
 
 
 def brake_groups(task) -> list[np.ndarray]:
@@ -191,18 +190,8 @@ class BrakeBendTask(ArticTask):
     def evaluate(self, prev, info):
         c = self.cfg
         st = self.state
-        lane = self.unit_lane_errors()
         half = c["lane_half_width_m"]
-        out = np.abs(lane) > half
-        tractor_out = out[:, :2].any(axis=1)
-        trailer_out = out[:, 2:].any(axis=1)
-        jack = info["jackknife"]
-        roll = info["rollover"]
-        fail = np.zeros(self.N, np.int64)
-        fail[tractor_out] = 3
-        fail[trailer_out & ~tractor_out] = 2
-        fail[jack] = 1
-        fail[roll] = 4
+        fail = self.lane_failures(info)
         braking = ~np.isnan(self.brake_t0)
         success = braking & (st.vel[:, 0, 0] * 3.6 < c["success_speed_kmh"]) & (fail == 0)
         du = np.maximum(prev.vel[:, 0, 0] - st.vel[:, 0, 0], 0.0)

@@ -41,8 +41,7 @@ import numpy as np
 from .. import dynamics as dyn
 from ..dynamics.params import A_TBMAX, G
 from ..roads import Route
-from .base import ArticTask
-from .brake_bend import FAILURES
+from .base import FAILURES, ArticTask
 from .shells import ArticEnv, ArticVectorEnv
 
 
@@ -143,14 +142,8 @@ class SplitBrakeTask(ArticTask):
 
     def evaluate(self, prev, info):
         c = self.cfg
-        lane = self.unit_lane_errors()
         half = c["lane_half_width_m"]
-        out = np.abs(lane) > half
-        fail = np.zeros(self.N, np.int64)
-        fail[out[:, :2].any(axis=1)] = 3
-        fail[out[:, 2:].any(axis=1) & ~out[:, :2].any(axis=1)] = 2
-        fail[info["jackknife"]] = 1
-        fail[info["rollover"]] = 4
+        fail = self.lane_failures(info)
         braking = ~np.isnan(self.brake_t0)
         success = braking & (self.state.vel[:, 0, 0] * 3.6 < c["success_speed_kmh"]) & (fail == 0)
         du = np.maximum(prev.vel[:, 0, 0] - self.state.vel[:, 0, 0], 0.0)

@@ -3,6 +3,10 @@
 ArticBrakeBend-v0:
   n_envs: 8
   timesteps: 150000
+  max_minutes: 15
+  eval_freq: 25000
+  eval_episodes: 32
+  checkpoint_freq: 50000
   normalize: {norm_obs: true, norm_reward: false, gamma: 0.99}
   policy: MlpPolicy
   policy_kwargs: {net_arch: [128, 128]}
@@ -18,6 +22,10 @@ ArticBrakeBend-v0:
 ArticTrailerSteer-v0:
   n_envs: 8
   timesteps: 150000
+  max_minutes: 15
+  eval_freq: 25000
+  eval_episodes: 32
+  checkpoint_freq: 50000
   normalize: {norm_obs: true, norm_reward: false, gamma: 0.99}
   policy: MlpPolicy
   policy_kwargs: {net_arch: [128, 128]}
