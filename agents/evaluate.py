@@ -100,9 +100,9 @@ def evaluate(env_id: str, controller: str, episodes: int = 100, seed: int = 0, e
         jack |= infos["jackknife"] & live
         roll |= infos["rollover"] & live
         for k, h in enumerate(hist):
-            if live[k]:
+            if live[k] and not (term[k] or trunc[k]):  # a finished env has already been reset
                 g = task.geo
-                h["t"].append(float(task.state.t[k]) if not (term[k] or trunc[k]) else float(task.steps[k]) * task.dt)
+                h["t"].append(float(task.state.t[k]))
                 h["xy0"].append(g["cg"][k, 0].tolist())
                 h["xyr"].append(g["rear"][k, -1].tolist())
                 h["art"].append(float(infos["articulation_deg"][k, 0]) if task.C else 0.0)

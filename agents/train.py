@@ -64,9 +64,14 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    data = np.genfromtxt(monitor_csv, delimiter=",", names=True, skip_header=1)
-    if data.size < 2:
+    import csv
+    with open(monitor_csv) as f:
+        next(f)  # the monitor's JSON header line
+        rows = list(csv.DictReader(f))
+    if len(rows) < 2:
         return
+    data = {k: np.array([float(r[k] in ("True", "1", "1.0")) if k == "is_success" else float(r[k]) for r in rows])
+            for k in rows[0]}
     steps = np.cumsum(data["l"])
     w = max(1, len(steps) // 50)
     kern = np.ones(w) / w
@@ -74,7 +79,7 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
     ax[0].plot(steps, data["r"], ".", ms=1, alpha=0.3)
     ax[0].plot(steps[w - 1:], np.convolve(data["r"], kern, "valid"), lw=2)
     ax[0].set_xlabel("environment steps"); ax[0].set_ylabel("episode return")
-    if "is_success" in data.dtype.names:
+    if "is_success" in data:
         ax[1].plot(steps[w - 1:], np.convolve(data["is_success"], kern, "valid"), lw=2)
         ax[1].set_ylim(-0.02, 1.02)
     ax[1].set_xlabel("environment steps"); ax[1].set_ylabel(f"success rate (moving mean of {w})")

@@ -1,8 +1,9 @@
-# SAC hyperparameters per environment. SAC trains on far fewer steps than PPO (about 100-150 env-steps/s
-# on 2 cores, bound by gradient updates), so its budget is stated in timesteps here.
+# SAC hyperparameters per environment. SAC is bound by gradient updates: with 8 environments,
+# train_freq 8 and gradient_steps 2 (a quarter of an update per environment step) it ran at about
+# 2,000 env-steps/s on this 2-core machine; its budget is max_minutes of wall time.
 ArticBrakeBend-v0:
   n_envs: 8
-  timesteps: 150000
+  timesteps: 1500000
   max_minutes: 15
   eval_freq: 25000
   eval_episodes: 32
@@ -21,7 +22,7 @@ ArticBrakeBend-v0:
   env_kwargs: {}
 ArticTrailerSteer-v0:
   n_envs: 8
-  timesteps: 150000
+  timesteps: 1500000
   max_minutes: 15
   eval_freq: 25000
   eval_episodes: 32
