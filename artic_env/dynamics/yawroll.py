@@ -361,8 +361,9 @@ def _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model):
 @njit(cache=True, error_model="numpy")
 def _wheel_implicit(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
     """Backward-Euler wheel spin: I (om' - om) = h (T_drive - T_brake - R F_x(om')), with the brake as
-    Coulomb friction against the rotation. F_x rises monotonically with om', so the root is bracketed
-    between om and the explicit (zero-tyre-stiffness) update and found by regula falsi (Illinois).
+    Coulomb friction against the rotation. F_x rises monotonically with om', so the root lies between om
+    and the explicit (zero-tyre-stiffness) update; a Newton step with the linear-range tyre stiffness
+    finds it directly for a rolling wheel, regula falsi (Illinois) on the bracket otherwise.
     A wheel whose update would reverse its rotation under the brake locks at 0. Returns om' and the
     tyre forces there."""
     if om > 1e-9:
@@ -380,38 +381,59 @@ def _wheel_implicit(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, 
     g0 = -h * (tq - R * fx0)  # residual at om' = om (Iw * 0 - h * torque)
     if g0 == 0.0:
         return om, fx0, fy0
-    # explicit bound: the tyre force can only move towards reducing the torque
-    om_b = om - g0 / Iw
-    fxb, fyb = _wheel_eval(om_b, uw, vw, R, fz, mu, cs, ca, vlow, model)
-    gb = Iw * (om_b - om) - h * (tq - R * fxb)
-    a_om, a_g, a_fx, a_fy = om, g0, fx0, fy0
-    b_om, b_g, b_fx, b_fy = om_b, gb, fxb, fyb
-    if a_g * b_g > 0.0:  # no sign change (should not happen): take the bound
-        x, fxx, fyx = b_om, b_fx, b_fy
+    tol = 1e-6 * h * (abs(tq) + 1.0)
+    # first guess: a Newton step with the tyre's linear-range stiffness, the steepest slope of F_x(om),
+    # so it never overshoots; in the linear range (a rolling wheel) it is the answer
+    klin = cs * fz * R / max(abs(om * R), vlow)
+    x0 = om - g0 / (Iw + h * R * klin)
+    fx1, fy1 = _wheel_eval(x0, uw, vw, R, fz, mu, cs, ca, vlow, model)
+    g1 = Iw * (x0 - om) - h * (tq - R * fx1)
+    if abs(g1) < tol:
+        x, fxx, fyx = x0, fx1, fy1
     else:
-        x, fxx, fyx = b_om, b_fx, b_fy
-        side = 0
-        for _ in range(6):
-            if abs(b_om - a_om) < 1e-4:
-                break
-            x = (a_om * b_g - b_om * a_g) / (b_g - a_g)
-            fxx, fyx = _wheel_eval(x, uw, vw, R, fz, mu, cs, ca, vlow, model)
-            gx = Iw * (x - om) - h * (tq - R * fxx)
-            if abs(gx) < 1e-6 * h * (abs(tq) + 1.0):
-                break
-            if gx * b_g > 0.0:
-                b_om, b_g, b_fx, b_fy = x, gx, fxx, fyx
-                if side == -1:
-                    a_g *= 0.5
-                side = -1
-            else:
-                a_om, a_g, a_fx, a_fy = x, gx, fxx, fyx
-                if side == 1:
-                    b_g *= 0.5
-                side = 1
+        if g1 * g0 < 0.0:  # bracketed by om and the guess
+            a_om, a_g, a_fx, a_fy = om, g0, fx0, fy0
+            b_om, b_g, b_fx, b_fy = x0, g1, fx1, fy1
+        else:  # saturated tyre: the root lies beyond, up to the explicit (zero-stiffness) bound
+            om_b = om - g0 / Iw
+            fxb, fyb = _wheel_eval(om_b, uw, vw, R, fz, mu, cs, ca, vlow, model)
+            gb = Iw * (om_b - om) - h * (tq - R * fxb)
+            a_om, a_g, a_fx, a_fy = x0, g1, fx1, fy1
+            b_om, b_g, b_fx, b_fy = om_b, gb, fxb, fyb
+        x, fxx, fyx = _regula_falsi(a_om, a_g, a_fx, a_fy, b_om, b_g, b_fx, b_fy, om, tq, tol, uw, vw, R, Iw, h,
+                                    fz, mu, cs, ca, vlow, model)
     if (om > 1e-9 and x < 0.0) or (om < -1e-9 and x > 0.0) or (abs(om) <= 1e-9 and x * tq < 0.0):
         f0x, f0y = _wheel_eval(0.0, uw, vw, R, fz, mu, cs, ca, vlow, model)
         return 0.0, f0x, f0y
+    return x, fxx, fyx
+
+
+@njit(cache=True, error_model="numpy")
+def _regula_falsi(a_om, a_g, a_fx, a_fy, b_om, b_g, b_fx, b_fy, om, tq, tol, uw, vw, R, Iw, h, fz, mu, cs, ca,
+                  vlow, model):
+    """Illinois regula falsi on the bracket [a, b] of the backward-Euler wheel residual."""
+    if a_g * b_g > 0.0:  # no sign change (should not happen): take the far end
+        return b_om, b_fx, b_fy
+    x, fxx, fyx = b_om, b_fx, b_fy
+    side = 0
+    for _ in range(6):
+        if abs(b_om - a_om) < 1e-4:
+            break
+        x = (a_om * b_g - b_om * a_g) / (b_g - a_g)
+        fxx, fyx = _wheel_eval(x, uw, vw, R, fz, mu, cs, ca, vlow, model)
+        gx = Iw * (x - om) - h * (tq - R * fxx)
+        if abs(gx) < tol:
+            break
+        if gx * b_g > 0.0:
+            b_om, b_g, b_fx, b_fy = x, gx, fxx, fyx
+            if side == -1:
+                a_g *= 0.5
+            side = -1
+        else:
+            a_om, a_g, a_fx, a_fy = x, gx, fxx, fyx
+            if side == 1:
+                b_g *= 0.5
+            side = 1
     return x, fxx, fyx
 
 
