@@ -32,6 +32,13 @@ def cmd_list(args) -> int:
     for n in list_vehicles():
         v = load_vehicle(n)
         print(f"  {n:22s} {v.n_units} units, {v.n_axles} axles, {v.total_mass_kg / 1000:.1f} t")
+    from .envs.base import load_env_config
+    from .envs import ENV_IDS
+    print("environments:")
+    for e in ENV_IDS:
+        print(f"  {e:22s} {load_env_config(e).get('description', '')}")
+    from .control.stability import CONTROLLERS
+    print("controllers: " + ", ".join(CONTROLLERS) + " (or a model .zip)")
     return 0
 
 

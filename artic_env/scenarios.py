@@ -132,6 +132,10 @@ def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] 
         if k.startswith("vehicle."):
             vehicle_over[k[len("vehicle."):]] = v
             continue
+        head, _, rest = k.partition(".")
+        if rest and isinstance(params.get(head), dict):  # e.g. brake_factors.unit0_axle0R=0.8
+            params[head] = {**params[head], rest: v}
+            continue
         if k not in params:
             raise ScenarioError(f"unknown scenario parameter {k!r} for {data['name']}; known: "
                                 f"{', '.join(sorted(params))} (or vehicle.<dotted key>)")

@@ -114,3 +114,10 @@ def test_unknown_parameter_is_an_error_naming_it():
 def test_vehicle_override_reaches_the_vehicle():
     sc = load_scenario("circle", {"vehicle.units.1.mass_kg": 28000.0})
     assert sc.vehicle.units[1].mass_kg == 28000.0
+
+
+def test_dotted_set_reaches_into_mapping_parameters():
+    sc = load_scenario("split-brake", {"brake_factors.unit0_axle0L": 0.5})
+    assert sc.params["brake_factors"] == {"unit0_axle0R": 0.8, "unit0_axle0L": 0.5}
+    with pytest.raises(ScenarioError, match="unit0_axle9L"):
+        run(load_scenario("split-brake", {"brake_factors.unit0_axle9L": 0.5, "duration_s": 0.5}))
