@@ -141,14 +141,17 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
     if minutes:
         callbacks.append(WallClockLimit(float(minutes)))
     t0 = time.time()
+    start_steps = int(model.num_timesteps)
     model.learn(total_timesteps=total, callback=CallbackList(callbacks), progress_bar=progress,
                 reset_num_timesteps=not resume)
     wall = time.time() - t0
     model.save(str(out / "model.zip"))
     venv.save(str(out / "vecnormalize.pkl"))
     venv.close()
+    run_steps = int(model.num_timesteps) - start_steps
     summary = {"env_id": env_id, "algo": algo, "seed": seed, "timesteps": int(model.num_timesteps),
-               "wall_time_s": round(wall, 1), "steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1)}
+               "timesteps_this_run": run_steps, "wall_time_s": round(wall, 1),
+               "steps_per_s": round(run_steps / max(wall, 1e-9), 1), "resumed_from": str(resume) if resume else None}
     (out / "train_summary.json").write_text(json.dumps(summary, indent=2))
     try:
         plot_learning_curve(out / "monitor.csv", out / "learning_curve.png", f"{env_id} {algo.upper()}")

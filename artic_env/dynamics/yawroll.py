@@ -382,25 +382,29 @@ def _wheel_implicit(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, 
     if g0 == 0.0:
         return om, fx0, fy0
     tol = 1e-6 * h * (abs(tq) + 1.0)
-    # first guess: a Newton step with the tyre's linear-range stiffness, the steepest slope of F_x(om),
-    # so it never overshoots; in the linear range (a rolling wheel) it is the answer
-    klin = cs * fz * R / max(abs(om * R), vlow)
-    x0 = om - g0 / (Iw + h * R * klin)
-    fx1, fy1 = _wheel_eval(x0, uw, vw, R, fz, mu, cs, ca, vlow, model)
-    g1 = Iw * (x0 - om) - h * (tq - R * fx1)
-    if abs(g1) < tol:
-        x, fxx, fyx = x0, fx1, fy1
-    else:
-        if g1 * g0 < 0.0:  # bracketed by om and the guess
-            a_om, a_g, a_fx, a_fy = om, g0, fx0, fy0
-            b_om, b_g, b_fx, b_fy = x0, g1, fx1, fy1
-        else:  # saturated tyre: the root lies beyond, up to the explicit (zero-stiffness) bound
-            om_b = om - g0 / Iw
-            fxb, fyb = _wheel_eval(om_b, uw, vw, R, fz, mu, cs, ca, vlow, model)
-            gb = Iw * (om_b - om) - h * (tq - R * fxb)
-            a_om, a_g, a_fx, a_fy = x0, g1, fx1, fy1
-            b_om, b_g, b_fx, b_fy = om_b, gb, fxb, fyb
-        x, fxx, fyx = _regula_falsi(a_om, a_g, a_fx, a_fy, b_om, b_g, b_fx, b_fy, om, tq, tol, uw, vw, R, Iw, h,
+    # in the tyre's linear range (a rolling wheel) a Newton step with the linear stiffness, the steepest
+    # slope of F_x(om) so it never overshoots, is the answer; a saturated tyre goes to regula falsi
+    linear = fx0 * fx0 + fy0 * fy0 < 0.25 * (mu * fz) ** 2  # brush model: linear below half the friction
+    x = om
+    fxx, fyx = fx0, fy0
+    done = False
+    if linear:
+        klin = cs * fz * R / max(abs(om * R), vlow)
+        x0 = om - g0 / (Iw + h * R * klin)
+        fx1, fy1 = _wheel_eval(x0, uw, vw, R, fz, mu, cs, ca, vlow, model)
+        g1 = Iw * (x0 - om) - h * (tq - R * fx1)
+        if abs(g1) < tol:
+            x, fxx, fyx = x0, fx1, fy1
+            done = True
+        elif g1 * g0 < 0.0:  # bracketed by om and the guess
+            x, fxx, fyx = _regula_falsi(om, g0, fx0, fy0, x0, g1, fx1, fy1, om, tq, tol, uw, vw, R, Iw, h,
+                                        fz, mu, cs, ca, vlow, model)
+            done = True
+    if not done:  # saturated tyre: bracket by om and the explicit (zero-stiffness) bound
+        om_b = om - g0 / Iw
+        fxb, fyb = _wheel_eval(om_b, uw, vw, R, fz, mu, cs, ca, vlow, model)
+        gb = Iw * (om_b - om) - h * (tq - R * fxb)
+        x, fxx, fyx = _regula_falsi(om, g0, fx0, fy0, om_b, gb, fxb, fyb, om, tq, tol, uw, vw, R, Iw, h,
                                     fz, mu, cs, ca, vlow, model)
     if (om > 1e-9 and x < 0.0) or (om < -1e-9 and x > 0.0) or (abs(om) <= 1e-9 and x * tq < 0.0):
         f0x, f0y = _wheel_eval(0.0, uw, vw, R, fz, mu, cs, ca, vlow, model)
