@@ -71,8 +71,9 @@ NT = 6
 
 
 @njit(cache=True, error_model="numpy")
-def _wheel_steer(steer, ax, A, dw):
-    """Per-wheel steer angles (Ackermann where configured) from the mean steer of each axle."""
+def _wheel_steer(steer, ax, A, dw, cw, sw):
+    """Per-wheel steer angles (Ackermann where configured) from the mean steer of each axle, with their
+    cosines and sines (computed once per substep; unsteered wheels skip the trigonometry)."""
     for a in range(A):
         d = steer[a]
         L = ax[a, A_ACKL]
@@ -84,10 +85,17 @@ def _wheel_steer(steer, ax, A, dw):
         else:
             dw[a, 0] = d
             dw[a, 1] = d
+        for s in range(2):
+            if dw[a, s] == 0.0:
+                cw[a, s] = 1.0
+                sw[a, s] = 0.0
+            else:
+                cw[a, s] = math.cos(dw[a, s])
+                sw[a, s] = math.sin(dw[a, s])
 
 
 @njit(cache=True, error_model="numpy")
-def _contact_velocities(vel, ax, axle_unit, A, dw, uw, vw):
+def _contact_velocities(vel, ax, axle_unit, A, cw, sw, uw, vw):
     for a in range(A):
         i = axle_unit[a]
         u = vel[i, 0]
@@ -98,8 +106,8 @@ def _contact_velocities(vel, ax, axle_unit, A, dw, uw, vw):
             y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
             vx = u - r * y
             vy = v + r * x
-            c = math.cos(dw[a, s])
-            sn = math.sin(dw[a, s])
+            c = cw[a, s]
+            sn = sw[a, s]
             uw[a, s] = c * vx + sn * vy
             vw[a, s] = -sn * vx + c * vy
 
@@ -172,7 +180,7 @@ def _solve_inplace(S, b, n):
 
 
 @njit(cache=True, error_model="numpy")
-def _accelerations(vel, yaw, roll, fx, fy, dw, un, ax, cp, uminv, misc, axle_unit, U, A, C,
+def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle_unit, U, A, C,
                    acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b):
     """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
 
@@ -193,8 +201,8 @@ def _accelerations(vel, yaw, roll, fx, fy, dw, un, ax, cp, uminv, misc, axle_uni
         fyu_axle[a] = 0.0
         for s in range(2):
             y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
-            c = math.cos(dw[a, s])
-            sn = math.sin(dw[a, s])
+            c = cw[a, s]
+            sn = sw[a, s]
             fxu = fx[a, s] * c - fy[a, s] * sn
             fyu = fx[a, s] * sn + fy[a, s] * c
             f[i, 0] += fxu
@@ -452,6 +460,8 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     C = coup.shape[1]
     h = dt / nsub
     dw = np.zeros((A, 2))
+    cw = np.ones((A, 2))
+    sw = np.zeros((A, 2))
     uw = np.zeros((A, 2))
     vw = np.zeros((A, 2))
     fx = np.zeros((A, 2))
@@ -486,8 +496,8 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                     cmd = min(max(steer_cmd[n, a], -smax), smax)
                     dmax = ax[a, A_SRATE] * h
                     steer[n, a] += min(max(cmd - steer[n, a], -dmax), dmax)
-            _wheel_steer(steer[n], ax, A, dw)
-            _contact_velocities(vel[n], ax, axle_unit, A, dw, uw, vw)
+            _wheel_steer(steer[n], ax, A, dw, cw, sw)
+            _contact_velocities(vel[n], ax, axle_unit, A, cw, sw, uw, vw)
             # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
             _tyres(model, uw, vw, omega[n], fz[n], mu[n], ax, A, vlow, fx, fy)
             for a in range(A):
@@ -501,7 +511,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                     omega[n, a, s] = om_new
                     fx[a, s] = fxn
                     fy[a, s] = fyn
-            _accelerations(vel[n], yaw[n], roll[n], fx, fy, dw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
+            _accelerations(vel[n], yaw[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
                            acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b)
             for i in range(U):
                 for q in range(4):
@@ -566,8 +576,10 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     vw = np.zeros((A, 2))
     fx = np.zeros((A, 2))
     fy = np.zeros((A, 2))
-    _wheel_steer(steer_w_axle, ax, A, dw)
-    _contact_velocities(vel, ax, axle_unit, A, dw, uw, vw)
+    cw = np.ones((A, 2))
+    sw = np.zeros((A, 2))
+    _wheel_steer(steer_w_axle, ax, A, dw, cw, sw)
+    _contact_velocities(vel, ax, axle_unit, A, cw, sw, uw, vw)
     _tyres(model, uw, vw, omega, fz, mu, ax, A, ms[M_VLOW], fx, fy)
     acc = np.zeros((U, 4))
     lam = np.zeros((max(C, 1), 2))
@@ -578,7 +590,7 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     e = np.zeros((U, max(C, 1), 2, 4))
     S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
     b = np.zeros(max(2 * C, 1))
-    _accelerations(vel, yaw, roll, fx, fy, dw, un, ax, cp, uminv, ms, axle_unit, U, A, C,
+    _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, ms, axle_unit, U, A, C,
                    acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, np.zeros(4), np.zeros(4))
     qs = np.zeros((A, 2))
     _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, ms, axle_unit, fcv, U, A, C, qs,
