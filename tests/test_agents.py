@@ -49,14 +49,12 @@ def test_resume_continues_the_step_count(tmp_path):
 def test_save_load_round_trip_reproduces_actions(tmp_path):
     import gymnasium as gym
     from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import VecNormalize
     out = train("ArticBrakeBend-v0", "ppo", config=tiny_config(tmp_path, "ArticBrakeBend-v0", "ppo"),
                 out=tmp_path / "run", progress=False)
     env = gym.make_vec("ArticBrakeBend-v0", num_envs=5)
     obs, _ = env.reset(seed=3)
     pol = LearnedPolicy(out / "model.zip", env)
     model = PPO.load(str(out / "model.zip"))
-    stats = VecNormalize.load(str(out / "vecnormalize.pkl"), None) if False else None  # noqa: F841
     import pickle
     with open(out / "vecnormalize.pkl", "rb") as f:
         vn = pickle.load(f)

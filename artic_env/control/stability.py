@@ -95,7 +95,6 @@ class ESC(EBS):
         self.speed = sl["speed"]
         self.lane = sl["lane"]
         self.curv = sl.get("curvature")
-        self.groups = task.G
         self.per_wheel = task.G == 2 * task.A and task.env_id == "ArticSplitBrake-v0"
         self.art_gain = art_gain
         self.steer_gain = steer_gain

@@ -108,7 +108,7 @@ def _check_mu(mu: np.ndarray) -> None:
         raise ValueError(f"road friction mu must be finite and within 0.05..1.5, got {bad[:5]}")
 
 
-def _unit_rows(v: Vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _unit_rows(v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     U = v.n_units
     unit = np.zeros((U, NU))
     uminv = np.zeros((U, 4, 4))
@@ -125,7 +125,7 @@ def _unit_rows(v: Vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if np.linalg.cond(M) > 1e12:
             raise ValueError(f"{v.path}: units[{i}]: mass matrix is singular (check inertias and heights)")
         uminv[i] = np.linalg.inv(M)
-    return unit, uminv, np.zeros(0)
+    return unit, uminv
 
 
 def _axle_rows(v: Vehicle) -> np.ndarray:
@@ -190,7 +190,7 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
         if _topology(v) != sig:
             raise ValueError(f"all environments of a batch need the same vehicle topology: {v.name} differs "
                              f"from {v0.name}")
-        unit, uminv, _ = _unit_rows(v)
+        unit, uminv = _unit_rows(v)
         axle = _axle_rows(v)
         coup = np.array([[c.front_x_m, c.rear_x_m, c.height_m, c.roll_stiffness_Nm_per_rad,
                           1.0 if c.carries_load else 0.0] for c in v.couplings], dtype=float).reshape(-1, NC)
