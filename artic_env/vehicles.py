@@ -58,6 +58,11 @@ class Axle:
     roll_stiffness_Nm_per_rad: float = 0.0  # suspension roll stiffness of this axle (seed 001 eq 22)
     roll_centre_height_m: float | None = None  # defaults to the unit's roll-centre height
     group: str | None = None  # axles of one group share load equally; default: by spacing
+    # spatial model only (seed 000 eqs 13-14): spring and damper per side (all tyres of the side together).
+    # When absent they follow from the roll data: k = 2 K_axle / T^2 (so that k T^2 / 2 is the axle's roll
+    # stiffness) and b = 2 C_unit / sum(T^2) over the unit's axles (the unit's roll damping).
+    spring_N_per_m: float | None = None
+    damper_Ns_per_m: float | None = None
 
     @property
     def steerable(self) -> bool:
@@ -92,6 +97,7 @@ class Unit:
     width_m: float
     axles: tuple[Axle, ...]
     unladen: Unladen | None = None  # optional: the unit without payload, for load randomisation
+    pitch_inertia_kgm2: float | None = None  # spatial model only; default: the yaw inertia (Iyy ~ Izz)
 
     @property
     def roll_stiffness_Nm_per_rad(self) -> float:
@@ -165,8 +171,10 @@ class Vehicle:
             hp = (u.mass_kg * u.cg_height_m - e.mass_kg * e.cg_height_m) / mp if mp > 0 else u.cg_height_m
             m = e.mass_kg + fraction * mp
             lerp = lambda a, b: a + fraction * (b - a)  # noqa: E731
+            iyy = None if u.pitch_inertia_kgm2 is None else \
+                u.pitch_inertia_kgm2 * lerp(e.yaw_inertia_kgm2, u.yaw_inertia_kgm2) / u.yaw_inertia_kgm2
             units.append(dataclasses.replace(
-                u, mass_kg=m, sprung_mass_kg=lerp(e.sprung_mass_kg, u.sprung_mass_kg),
+                u, mass_kg=m, pitch_inertia_kgm2=iyy, sprung_mass_kg=lerp(e.sprung_mass_kg, u.sprung_mass_kg),
                 yaw_inertia_kgm2=lerp(e.yaw_inertia_kgm2, u.yaw_inertia_kgm2),
                 roll_inertia_kgm2=lerp(e.roll_inertia_kgm2, u.roll_inertia_kgm2),
                 cg_height_m=(e.mass_kg * e.cg_height_m + fraction * mp * hp) / m))
@@ -287,6 +295,10 @@ def _parse_axle(d: Mapping, path: str, where: str, tyres: Mapping[str, Tyre], un
         roll_stiffness_Nm_per_rad=_num(d, "roll_stiffness_Nm_per_rad", path, where, lo=0.0, hi=1e9, default=0.0),
         roll_centre_height_m=rc,
         group=group,
+        spring_N_per_m=(_num(d, "spring_N_per_m", path, where, lo=0.0, lo_open=True, hi=1e8)
+                        if d.get("spring_N_per_m") is not None else None),
+        damper_Ns_per_m=(_num(d, "damper_Ns_per_m", path, where, lo=0.0, hi=1e7)
+                         if d.get("damper_Ns_per_m") is not None else None),
     )
 
 
@@ -338,6 +350,8 @@ def _parse_unit(d: Mapping, path: str, where: str, tyres: Mapping[str, Tyre]) ->
         width_m=_num(d, "width_m", path, where, lo=0.5, hi=4.0),
         axles=axles,
         unladen=unladen,
+        pitch_inertia_kgm2=(_num(d, "pitch_inertia_kgm2", path, where, lo=0.0, lo_open=True, hi=1e8)
+                            if d.get("pitch_inertia_kgm2") is not None else None),
     )
 
 

@@ -1,10 +1,15 @@
 """Batched dynamics core: state container, pure ``step`` and geometric outputs.
 
+    params = build_params(load_vehicle("tractor-semitrailer"), n_envs=64)   # model="yaw-roll" or "spatial"
     state = initial_state(params, speed=15.0)
     state = step(state, inputs, params, dt=0.05, substeps=10)   # pure: returns a new State
 
 Every array has the environment index first. ``step`` runs all environments in one call of a
-compiled kernel (numba); there is no Python loop over environments.
+compiled kernel (numba); there is no Python loop over environments. Two models share the inputs,
+the stepping interface and the outputs: the yaw-roll model of seed 001 (:mod:`.yawroll`) and the
+spatial 6-DOF model of seed 000 (:mod:`.spatial`), chosen by ``build_params(..., model=...)``. The
+spatial model's state (:class:`SpatialState`) carries every field of :class:`State`, kept up to date
+from its own degrees of freedom, plus heights, pitch and the full body velocities.
 """
 from __future__ import annotations
 
@@ -13,11 +18,10 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .params import (A_HT, A_R, A_X, C_XF, C_XR, G, Params, U_XF, U_XR, build_params)
-from . import yawroll
+from .params import (A_HT, A_R, A_X, C_XF, C_XR, C_Z, G, MODELS, Params, U_H, U_XF, U_XR, build_params)
+from . import spatial, yawroll
 from .yawroll import NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP
 
-MODELS = ("yaw-roll",)
 DEFAULT_DT = 0.05
 DEFAULT_SUBSTEPS = 10
 
@@ -46,18 +50,41 @@ class State:
     acc: np.ndarray  # (N, U, 2) CG acceleration (a_x, a_y) in the body frame, m/s^2
 
     def copy(self) -> "State":
-        return State(*(getattr(self, f.name).copy() for f in fields(self)))
+        return type(self)(*(getattr(self, f.name).copy() for f in fields(self)))
 
     @property
     def n_envs(self) -> int:
         return self.t.shape[0]
 
     def select(self, idx) -> "State":
-        return State(*(getattr(self, f.name)[idx].copy() for f in fields(self)))
+        return type(self)(*(getattr(self, f.name)[idx].copy() for f in fields(self)))
 
     def assign(self, i, other: "State", j=0) -> None:
+        if type(other) is not type(self):
+            raise TypeError(f"assign: a {type(other).__name__} into a {type(self).__name__} (different models)")
         for f in fields(self):
             getattr(self, f.name)[i] = getattr(other, f.name)[j]
+
+
+@dataclass
+class SpatialState(State):
+    """State of the spatial model. The inherited fields are outputs kept consistent with the spatial degrees of
+    freedom after every step (``vel`` holds the CG velocity in each unit's heading frame, the Euler yaw rate
+    and the roll rate; ``hitch`` the joint force in the trailing unit's heading frame)."""
+
+    xyz: np.ndarray = None  # (N, U, 3) CG of every unit in the world frame (z up), m
+    euler: np.ndarray = None  # (N, U, 3) roll (right side down), pitch (nose down), yaw, rad
+    w6: np.ndarray = None  # (N, U, 6) body-frame u, v, w (m/s) and p, q, r (rad/s)
+    hitch3: np.ndarray = None  # (N, C, 3) joint force on the trailing unit, world frame, N
+    drift: np.ndarray = None  # (N,) largest joint gap the projection removed during the last step, m
+
+    @property
+    def pitch(self) -> np.ndarray:
+        return self.euler[:, :, 1]
+
+    @property
+    def z(self) -> np.ndarray:
+        return self.xyz[:, :, 2]
 
 
 @dataclass
@@ -102,6 +129,15 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
     st.omega[:] = (speed[:, None] / params.axle[:, :, A_R])[:, :, None]
     st.tyre[..., T_FZQS] = st.fz
     st.tyre[..., T_FZ] = st.fz
+    if params.model == "spatial":
+        cg = unit_positions(st, params)
+        xyz = np.concatenate([cg, params.unit[:, :, U_H][:, :, None]], axis=2)
+        euler = np.zeros((N, U, 3))
+        euler[:, :, 2] = st.yaw
+        w6 = np.zeros((N, U, 6))
+        w6[:, :, 0] = speed[:, None]
+        st = SpatialState(*(getattr(st, f.name) for f in fields(State)), xyz=xyz, euler=euler, w6=w6,
+                          hitch3=np.zeros((N, max(C, 0), 3)), drift=np.zeros(N))
     return st
 
 
@@ -124,6 +160,21 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
     Raises :class:`NonFiniteStateError` naming the first environment whose state is not finite."""
     check_inputs(inputs, params)
     s = state.copy()
+    if params.model == "spatial":
+        if not isinstance(s, SpatialState):
+            raise TypeError("the spatial model steps a SpatialState: make it with initial_state(params)")
+        spatial.step_kernel(s.xyz, s.euler, s.w6, s.omega, s.steer, s.fz, s.tyre, s.hitch3, s.drift, s.acc, s.t,
+                            np.ascontiguousarray(inputs.steer, dtype=float),
+                            np.ascontiguousarray(inputs.drive, dtype=float),
+                            np.ascontiguousarray(inputs.brake, dtype=float),
+                            params.unit, params.axle, params.coup, params.mu, params.misc, params.sunit,
+                            params.siinv, params.swheel, params.axle_unit, params.tyre_model, float(dt),
+                            int(substeps))
+        spatial.planar_outputs(s.xyz, s.euler, s.w6, s.hitch3, s.pos, s.yaw, s.roll, s.vel, s.hitch)
+        check_finite(s, state)
+        return s
+    if isinstance(s, SpatialState):
+        raise TypeError("a SpatialState needs parameters built with model='spatial'")
     yawroll.step_kernel(s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.t,
                         np.ascontiguousarray(inputs.steer, dtype=float), np.ascontiguousarray(inputs.drive, dtype=float),
                         np.ascontiguousarray(inputs.brake, dtype=float),
@@ -134,11 +185,15 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
 
 
 _QUANTITIES = ("tractor position", "yaw or roll angle", "unit velocity", "wheel speed", "normal load or tyre force",
-               "coupling force")
+               "coupling force", "unit height or pitch (beyond 80 deg: the body has tipped over)")
 
 
 def check_finite(s: State, before: State | None = None) -> None:
     n, q = yawroll.first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
+    if n < 0 and isinstance(s, SpatialState):
+        bad = ~np.isfinite(s.xyz).all(axis=(1, 2)) | (np.abs(s.euler[:, :, 1]).max(axis=1) > 1.4)
+        if bad.any():
+            n, q = int(np.argmax(bad)), 6
     if n >= 0:
         t = float(before.t[n]) if before is not None else float(s.t[n])
         raise NonFiniteStateError(int(n), t, _QUANTITIES[q])
@@ -152,7 +207,10 @@ def _rot(yaw):
 
 
 def unit_positions(state: State, params: Params) -> np.ndarray:
-    """CG of every unit in the world frame, (N, U, 2), from the tractor's and the chain geometry."""
+    """CG of every unit in the world frame, (N, U, 2), from the tractor's and the chain geometry (the spatial
+    model's own positions for a :class:`SpatialState`)."""
+    if isinstance(state, SpatialState) and state.xyz is not None:
+        return state.xyz[:, :, :2].copy()
     N, U = state.yaw.shape
     out = np.empty((N, U, 2))
     out[:, 0] = state.pos
@@ -191,6 +249,6 @@ def articulation(state: State) -> np.ndarray:
     return (d + np.pi) % (2 * np.pi) - np.pi
 
 
-__all__ = ["State", "Inputs", "Params", "build_params", "initial_state", "step", "static_loads", "geometry",
+__all__ = ["State", "SpatialState", "Inputs", "Params", "build_params", "initial_state", "step", "static_loads", "geometry",
            "articulation", "unit_positions", "NonFiniteStateError", "DEFAULT_DT", "DEFAULT_SUBSTEPS", "MODELS",
            "T_FX", "T_FY", "T_SLIP", "T_ALPHA", "T_FZQS", "T_FZ", "G"]

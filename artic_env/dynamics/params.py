@@ -30,7 +30,14 @@ NC = 5
 M_GRADE, M_CAMBER, M_VLOW, M_TAUFZ, M_MAXDRIVE, M_MAXPOWER = range(6)
 NM = 6
 
+# spatial model (seed 000): body inertia per unit, suspension per wheel side
+SU_IXX, SU_IYY, SU_IZZ, SU_IXZ = range(4)
+NSU = 4
+SW_K, SW_B, SW_F0, SW_ZS = range(4)  # spring N/m, damper N s/m, static spring force N, attachment z (body) m
+NSW = 4
+
 TYRE_MODELS = {"brush": 0, "linear": 1}
+MODELS = ("yaw-roll", "spatial")
 
 DEFAULT_V_LOW = 0.5  # m/s, slip denominators never fall below this (low-speed regularisation)
 DEFAULT_TAU_FZ = 0.02  # s, lag of the normal loads behind their quasi-static values
@@ -52,6 +59,10 @@ class Params:
     front_coupling_vert: np.ndarray  # (U,) int64, 1 if the unit rests on its front coupling
     tyre_model: int = 0
     vehicles: list = field(default_factory=list)  # the Vehicle behind each environment row
+    model: str = "yaw-roll"  # which dynamics model ``step`` runs: "yaw-roll" or "spatial"
+    sunit: np.ndarray | None = None  # (N, U, NSU) spatial model: body inertia about the CG
+    siinv: np.ndarray | None = None  # (N, U, 3, 3) its inverse
+    swheel: np.ndarray | None = None  # (N, A, 2, NSW) spatial model: suspension per wheel side
 
     @property
     def n_envs(self) -> int:
@@ -75,13 +86,16 @@ class Params:
     def copy(self) -> "Params":
         return Params(self.vehicle, self.unit.copy(), self.axle.copy(), self.coup.copy(), self.mu.copy(),
                       self.misc.copy(), self.uminv.copy(), self.usup.copy(), self.axle_unit,
-                      self.front_coupling_vert, self.tyre_model, list(self.vehicles))
+                      self.front_coupling_vert, self.tyre_model, list(self.vehicles), self.model,
+                      self.sunit.copy(), self.siinv.copy(), self.swheel.copy())
 
     def assign(self, i: int, other: "Params", j: int = 0) -> None:
         """Copy environment row ``j`` of ``other`` (same topology) into row ``i`` of this batch."""
         if other.unit.shape[1:] != self.unit.shape[1:] or other.axle.shape[1:] != self.axle.shape[1:]:
             raise ValueError("assign: the two parameter sets have different vehicle topologies")
-        for name in ("unit", "axle", "coup", "mu", "misc", "uminv", "usup"):
+        if other.model != self.model:
+            raise ValueError(f"assign: model {other.model!r} into a batch of model {self.model!r}")
+        for name in ("unit", "axle", "coup", "mu", "misc", "uminv", "usup", "sunit", "siinv", "swheel"):
             getattr(self, name)[i] = getattr(other, name)[j]
         if self.vehicles:
             self.vehicles[i] = other.vehicles[j] if other.vehicles else other.vehicle
@@ -172,10 +186,48 @@ def _support_rows(v: Vehicle, axle: np.ndarray, axle_unit: np.ndarray, coup: np.
     return out
 
 
+def _spatial_rows(v: Vehicle, axle: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Spatial-model rows: body inertia (whole unit about its CG; the unsprung masses are lumped into the
+    body, as seed 000 neglects them), its inverse, and per wheel side the spring, the damper and the
+    attachment height (the wheel centre at the static ride height, so the strut deflection is 0 there).
+    The static spring forces are filled in by :func:`build_params` from the static loads."""
+    U = v.n_units
+    sunit = np.zeros((U, NSU))
+    siinv = np.zeros((U, 3, 3))
+    sw = np.zeros((v.n_axles, 2, NSW))
+    g = 0
+    for i, u in enumerate(v.units):
+        iyy = u.pitch_inertia_kgm2 if u.pitch_inertia_kgm2 is not None else u.yaw_inertia_kgm2
+        sunit[i] = [u.roll_inertia_kgm2, iyy, u.yaw_inertia_kgm2, u.roll_yaw_product_kgm2]
+        Ib = np.array([[u.roll_inertia_kgm2, 0.0, -u.roll_yaw_product_kgm2], [0.0, iyy, 0.0],
+                       [-u.roll_yaw_product_kgm2, 0.0, u.yaw_inertia_kgm2]])
+        if np.linalg.cond(Ib) > 1e12 or np.any(np.linalg.eigvalsh(Ib) <= 0):
+            raise ValueError(f"{v.path}: units[{i}]: inertia tensor is not positive definite")
+        siinv[i] = np.linalg.inv(Ib)
+        sum_t2 = sum(a.track_m ** 2 for a in u.axles)
+        for k, a in enumerate(u.axles):
+            kk = a.spring_N_per_m
+            if kk is None:
+                if a.roll_stiffness_Nm_per_rad <= 0:
+                    raise ValueError(f"{v.path}: units[{i}].axles[{k}]: the spatial model needs spring_N_per_m "
+                                     "or a roll stiffness > 0 to derive it from")
+                kk = 2.0 * a.roll_stiffness_Nm_per_rad / a.track_m ** 2
+            bb = a.damper_Ns_per_m if a.damper_Ns_per_m is not None else 2.0 * u.roll_damping_Nms_per_rad / sum_t2
+            sw[g, :, SW_K] = kk
+            sw[g, :, SW_B] = bb
+            sw[g, :, SW_ZS] = axle[g, A_R] - u.cg_height_m
+            g += 1
+    return sunit, siinv, sw
+
+
 def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, mu: float | np.ndarray = 0.8,
                  grade_rad: float = 0.0, camber_rad: float = 0.0, v_low: float = DEFAULT_V_LOW,
-                 tau_fz: float = DEFAULT_TAU_FZ) -> Params:
-    """Stack one vehicle (repeated ``n_envs`` times) or a list of same-topology vehicles into Params."""
+                 tau_fz: float = DEFAULT_TAU_FZ, model: str = "yaw-roll") -> Params:
+    """Stack one vehicle (repeated ``n_envs`` times) or a list of same-topology vehicles into Params.
+
+    ``model`` selects the dynamics model that :func:`artic_env.dynamics.step` runs with these parameters."""
+    if model not in MODELS:
+        raise ValueError(f"unknown dynamics model {model!r}; available: {', '.join(MODELS)}")
     if isinstance(vehicles, Vehicle):
         vehicles = [vehicles] * (1 if n_envs is None else int(n_envs))
     elif n_envs is not None and n_envs != len(vehicles):
@@ -184,7 +236,7 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
         raise ValueError("need at least one environment")
     v0 = vehicles[0]
     sig = _topology(v0)
-    units, axles, coups, uminvs, usups = [], [], [], [], []
+    units, axles, coups, uminvs, usups, sunits, siinvs, swheels = [], [], [], [], [], [], [], []
     axle_unit = np.array([i for i, u in enumerate(v0.units) for _ in u.axles], dtype=np.int64)
     for v in vehicles:
         if _topology(v) != sig:
@@ -196,6 +248,8 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
                           1.0 if c.carries_load else 0.0] for c in v.couplings], dtype=float).reshape(-1, NC)
         units.append(unit); axles.append(axle); coups.append(coup); uminvs.append(uminv)
         usups.append(_support_rows(v, axle, axle_unit, coup))
+        su, si, sw = _spatial_rows(v, axle) if model == "spatial" else _spatial_rows_or_zero(v, axle)
+        sunits.append(su); siinvs.append(si); swheels.append(sw)
     N = len(vehicles)
     misc = np.zeros((N, NM))
     misc[:, M_GRADE] = grade_rad
@@ -206,10 +260,21 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
     misc[:, M_MAXPOWER] = [v.max_drive_power_W for v in vehicles]
     fcv = np.array([0] + [1 if c.carries_load else 0 for c in v0.couplings], dtype=np.int64)
     p = Params(v0, np.stack(units), np.stack(axles), np.stack(coups), np.zeros((N, v0.n_axles, 2)), misc,
-               np.stack(uminvs), np.stack(usups), axle_unit, fcv, TYRE_MODELS[v0.tyre_model], list(vehicles))
+               np.stack(uminvs), np.stack(usups), axle_unit, fcv, TYRE_MODELS[v0.tyre_model], list(vehicles),
+               model, np.stack(sunits), np.stack(siinvs), np.stack(swheels))
     p.mu[:] = _mu_array(mu, p.mu.shape)
     _check_mu(p.mu)
+    if model == "spatial":  # spring preloads: the static loads hold at the design ride height
+        from . import static_loads
+        p.swheel[..., SW_F0] = static_loads(p)
     return p
+
+
+def _spatial_rows_or_zero(v: Vehicle, axle: np.ndarray):
+    try:
+        return _spatial_rows(v, axle)
+    except ValueError:  # the yaw-roll model does not need spatial data
+        return np.zeros((v.n_units, NSU)), np.zeros((v.n_units, 3, 3)), np.zeros((v.n_axles, 2, NSW))
 
 
 def _mu_array(mu, shape) -> np.ndarray:
