@@ -88,7 +88,7 @@ def _type_check(key: str, value: Any, default: Any, where: str) -> Any:
     return value
 
 
-_CHOICES = {"model": dyn.MODELS + ("spatial",), "brake_on": ("all", "tractor", "trailers", "none"),
+_CHOICES = {"model": dyn.MODELS, "brake_on": ("all", "tractor", "trailers", "none"),
             "trailer_steering": STEERING_LAWS}
 
 
@@ -202,12 +202,18 @@ def frame_columns(state: dyn.State, params, geo: dict, offtracking: np.ndarray) 
         cols[f"unit{i}_ay"] = state.acc[:, i, 1]
         cols[f"unit{i}_rear_x"] = geo["rear"][:, i, 0]
         cols[f"unit{i}_rear_y"] = geo["rear"][:, i, 1]
+        if isinstance(state, dyn.SpatialState):
+            cols[f"unit{i}_z"] = state.xyz[:, i, 2]
+            cols[f"unit{i}_pitch"] = state.euler[:, i, 1]
     for j in range(C):
         cols[f"hitch{j}_x"] = geo["hitch"][:, j, 0]
         cols[f"hitch{j}_y"] = geo["hitch"][:, j, 1]
         cols[f"articulation{j}_deg"] = art[:, j]
         cols[f"hitch{j}_fx"] = state.hitch[:, j, 0]
         cols[f"hitch{j}_fy"] = state.hitch[:, j, 1]
+        if isinstance(state, dyn.SpatialState):
+            cols[f"hitch{j}_fz"] = state.hitch3[:, j, 2]
+            cols[f"hitch{j}_drift_m"] = state.drift
     k_in_unit = {}
     for a in range(params.n_axles):
         i = int(params.axle_unit[a])
@@ -288,14 +294,15 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
 
     A non-finite state stops the run: the result keeps every row up to it and carries the error."""
     p = sc.params
-    if p["model"] != "yaw-roll":
-        raise ScenarioError(f"model {p['model']!r} is not available yet (built: {', '.join(dyn.MODELS)})")
     stop = p["stop_on_event"] if stop_on_event is None else stop_on_event
     mu = np.full((1, sc.vehicle.n_axles, 2), float(p["mu"]))
     if p["mu_right"] is not None:
         mu[:, :, 1] = float(p["mu_right"])
-    params = build_params(sc.vehicle, 1, mu=mu, grade_rad=math.radians(p["grade_deg"]),
-                          camber_rad=math.radians(p["camber_deg"]))
+    try:
+        params = build_params(sc.vehicle, 1, mu=mu, grade_rad=math.radians(p["grade_deg"]),
+                              camber_rad=math.radians(p["camber_deg"]), model=p["model"])
+    except ValueError as e:
+        raise ScenarioError(str(e)) from e
     route = route_from_spec(sc.route_spec, name=sc.name)
     dt, nsub = float(p["dt"]), int(p["substeps"])
     u_target = None if p["speed_kmh"] is None else p["speed_kmh"] / 3.6

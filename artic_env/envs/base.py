@@ -86,7 +86,7 @@ class ArticTask:
         self.dt = float(cfg["dt"])
         self.substeps = int(cfg["substeps"])
         self.max_steps = int(cfg["max_episode_steps"])
-        self.params = build_params(self.vehicle, self.N)
+        self.params = build_params(self.vehicle, self.N, model=model)
         self._variants: dict = {}
         self.state = dyn.initial_state(self.params)
         self.routes = RouteBatch([self.default_route()] * self.N, capacity=self.route_capacity)
@@ -151,7 +151,7 @@ class ArticTask:
         key = round(float(load), 3)
         base = self._variants.get(key)
         if base is None:
-            base = build_params(self.vehicle.with_load(key), 1)
+            base = build_params(self.vehicle.with_load(key), 1, model=self.model)
             self._variants[key] = base
         p = base.with_mu(np.broadcast_to(mu, (1, self.A, 2)))
         return p.with_road(grade, camber)

@@ -2,7 +2,7 @@
 # `params`; `artic simulate NAME --set KEY=VALUE` overrides both. SI units unless the name says.
 params:
   vehicle: tractor-semitrailer   # built-in name (configs/vehicles/) or a YAML path
-  model: yaw-roll                # dynamics model
+  model: yaw-roll                # dynamics model: yaw-roll (seed 001) or spatial (seed 000, 6-DOF bodies)
   mu: 0.8                        # road friction under every wheel (0.1 .. 0.9 in the seeds)
   mu_right: null                 # split-mu: friction under the right-hand wheels (null: mu)
   dt: 0.05                       # control and output step, s (20 Hz rows)
