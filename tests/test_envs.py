@@ -70,6 +70,9 @@ def test_reset_is_reproducible_and_seeds_differ(env_id):
     b = e.reset(seed=7)[0]
     c = e.reset(seed=8)[0]
     np.testing.assert_array_equal(a, b)
+    for _ in range(20):  # nothing of an old episode leaks into the next
+        e.step(e.action_space.sample())
+    np.testing.assert_array_equal(e.reset(seed=7)[0], a)
     e1, e2 = gym.make(env_id), gym.make(env_id)
     e1.reset(seed=5), e2.reset(seed=5)
     for _ in range(20):

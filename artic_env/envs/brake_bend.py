@@ -89,6 +89,7 @@ class BrakeBendTask(ArticTask):
     route_capacity = 1600
 
     def setup(self):
+        self.last_steer = np.zeros(self.N)
         self.groups = brake_groups(self)
         self.G = len(self.groups)
         self.group_of_axle = np.zeros(self.A, np.int64)
@@ -143,6 +144,7 @@ class BrakeBendTask(ArticTask):
         self.brake_t0[idx] = np.nan
         self.pedal[idx] = 0.0
         self.failure[idx] = 0
+        self.last_steer[idx] = 0.0  # no steering command yet in a new episode
         self.driver.steer(self.state)  # locate the preview point for the first observation
 
     def reset_info(self, i):
@@ -167,7 +169,7 @@ class BrakeBendTask(ArticTask):
         demand = self.pedal[:, None] * p.axle[:, :, A_TBMAX] * trailer_ok * mod
         inputs.brake[:] = np.where(braking[:, None, None], demand[:, :, None], service)
         inputs.drive[:] = np.where(braking, 0.0, drive)
-        self.last_steer = delta
+        self.last_steer = np.array(delta, dtype=float)
         return inputs
 
     def group_slip(self):
@@ -184,7 +186,7 @@ class BrakeBendTask(ArticTask):
             st.vel[:, 0, :1] / 25.0, st.vel[:, 0, 1:2] / 2.0, st.vel[:, :, 2] / 0.5, art / 0.5, art_rate / 0.5,
             np.clip(self.group_slip(), -1.5, 1.5), (lat / self.cfg["lane_half_width_m"])[:, None],
             (herr / 0.2)[:, None], curv * 100.0, self.pedal[:, None],
-            (getattr(self, "last_steer", np.zeros(self.N)) / 0.2)[:, None], st.acc[:, 0, :] / G], axis=1)
+            (self.last_steer / 0.2)[:, None], st.acc[:, 0, :] / G], axis=1)
         return obs
 
     def evaluate(self, prev, info):

@@ -1,0 +1,269 @@
+"""The spatial model (seed 000): analytic checks, cross-validation against the yaw-roll model, drift."""
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from artic_env import dynamics as dyn
+from artic_env.dynamics.params import SW_F0
+from artic_env.scenarios import load_scenario, run
+from artic_env.vehicles import load_vehicle, vehicle_from_dict
+
+from conftest import vehicle_dict
+
+G = 9.81
+# seed 000 Table I, tractor
+M_CAR, H_CAR, R_W, A_F, B_R = 950.0, 0.50, 0.25, 1.04, 1.50
+K_F, K_R, C_F, C_R = 9970.0, 6790.0, 897.28, 611.01
+
+
+def car_only():
+    d = vehicle_dict("car-trailer")
+    d["units"] = d["units"][:1]
+    d["couplings"] = []
+    return vehicle_from_dict(d, "car-only")
+
+
+def run_steps(s, inp, p, n, **kw):
+    for _ in range(n):
+        s = dyn.step(s, inp, p, **kw)
+    return s
+
+
+def test_static_wheel_loads_match_table_i_hand_calculation():
+    p = dyn.build_params(load_vehicle("car-trailer"), mu=0.7, model="spatial")
+    f0 = p.swheel[0, :, :, SW_F0].sum(axis=1)  # per axle
+    # tractor: lever rule over its axles 1.04 m and 1.50 m from the CG; trailer CG midway between its axles
+    # and the ball: no hitch load, half the trailer's weight per axle
+    front = M_CAR * G * B_R / (A_F + B_R)
+    rear = M_CAR * G * A_F / (A_F + B_R)
+    np.testing.assert_allclose(f0, [front, rear, 1270 * G / 2, 1270 * G / 2], rtol=1e-9)
+    # standing still the model stays at these loads and at Table I's CG heights
+    s = run_steps(dyn.initial_state(p), dyn.Inputs.zeros(p), p, 40)
+    np.testing.assert_allclose(s.fz[0].sum(axis=1), f0, rtol=1e-6)
+    np.testing.assert_allclose(s.z[0], [0.50, 0.40], atol=1e-6)
+
+
+def test_dropped_car_bounces_at_the_suspension_frequency_and_settles_at_its_weight():
+    car = car_only()
+    p = dyn.build_params(car, mu=0.7, model="spatial")
+    s = dyn.initial_state(p)
+    s.xyz[0, 0, 2] -= 0.03
+    z = []
+    for _ in range(120):
+        s = dyn.step(s, dyn.Inputs.zeros(p), p)
+        z.append(s.z[0, 0] - H_CAR)
+    z = np.array(z)
+    t = 0.05 * np.arange(1, z.size + 1)
+    k = np.nonzero(np.diff(np.sign(z)))[0][:4]
+    tc = t[k] - z[k] * (t[k + 1] - t[k]) / (z[k + 1] - z[k])
+    half_period = np.diff(tc).mean()
+    # heave of a body on four spring-dampers: omega_d = sqrt(K/m) sqrt(1 - zeta^2); the car's k_f a ~ k_r b,
+    # so heave and pitch barely couple
+    K = 2 * (K_F + K_R)
+    w = math.sqrt(K / M_CAR)
+    zeta = 2 * (C_F + C_R) / (2 * M_CAR * w)
+    assert half_period == pytest.approx(math.pi / (w * math.sqrt(1 - zeta ** 2)), rel=0.01)
+    assert s.fz[0].sum() == pytest.approx(M_CAR * G, rel=1e-4)  # normal loads sum to the weight (decayed bounce)
+    assert s.z[0, 0] == pytest.approx(H_CAR, abs=1e-4)
+
+
+def test_steady_turn_matches_the_yaw_roll_model_and_the_roll_formula():
+    car = car_only()
+    out = {}
+    for model in dyn.MODELS:
+        p = dyn.build_params(car, mu=0.7, model=model)
+        inp = dyn.Inputs.zeros(p)
+        inp.steer[0, 0] = math.radians(1.5)
+        s = run_steps(dyn.initial_state(p, speed=15.0), inp, p, 160)
+        out[model] = s
+    sp, yr = out["spatial"], out["yaw-roll"]
+    assert sp.vel[0, 0, 2] == pytest.approx(yr.vel[0, 0, 2], rel=0.01)  # yaw rate
+    assert sp.acc[0, 0, 1] == pytest.approx(yr.acc[0, 0, 1], rel=0.01)  # lateral acceleration
+    ay = sp.acc[0, 0, 1]
+    assert ay > 2.0
+    k_roll = (K_F + K_R) * 1.41 ** 2 / 2
+    # the body rolls over its wheel centres (seed 000 eq 6): gravity acts on the arm h - r_w, the lateral
+    # tyre forces on h; the yaw-roll model's roll axis (at ground here) takes h for both
+    assert sp.roll[0, 0] == pytest.approx(M_CAR * ay * H_CAR / (k_roll - M_CAR * G * (H_CAR - R_W)), rel=0.03)
+    assert yr.roll[0, 0] == pytest.approx(M_CAR * ay * H_CAR / (k_roll - M_CAR * G * H_CAR), rel=0.03)
+
+
+def test_steady_turn_roll_equals_the_yaw_roll_model_with_the_same_roll_axis():
+    """With the roll centre at wheel-centre height in both models their roll mechanics coincide."""
+    d = vehicle_dict("car-trailer")
+    for u in d["units"]:
+        u["roll_centre_height_m"] = R_W
+    v = vehicle_from_dict(d, "car-trailer-rc")
+    res = {}
+    for model in dyn.MODELS:
+        p = dyn.build_params(v, mu=0.7, model=model)
+        inp = dyn.Inputs.zeros(p)
+        inp.steer[0, 0] = math.radians(1.5)
+        res[model] = run_steps(dyn.initial_state(p, speed=15.0), inp, p, 160)
+    sp, yr = res["spatial"], res["yaw-roll"]
+    np.testing.assert_allclose(sp.vel[0, :, 2], yr.vel[0, :, 2], rtol=0.01)
+    np.testing.assert_allclose(sp.acc[0, :, 1], yr.acc[0, :, 1], rtol=0.02)
+    np.testing.assert_allclose(sp.roll[0], yr.roll[0], rtol=0.05)
+    np.testing.assert_allclose(dyn.articulation(sp), dyn.articulation(yr), rtol=0.02)
+
+
+def test_braking_decelerates_at_mu_g_pitches_nose_down_and_loads_the_front_axle():
+    car = car_only()
+    res = {}
+    for model in dyn.MODELS:
+        p = dyn.build_params(car, mu=0.7, model=model)
+        inp = dyn.Inputs.zeros(p)
+        inp.brake[:] = 1e5  # every wheel locked
+        s0 = dyn.initial_state(p, speed=30.0)
+        res[model] = (s0, run_steps(s0, inp, p, 70))  # 3.5 s: the pitch oscillation has decayed
+    s0, sp = res["spatial"]
+    ax = sp.acc[0, 0, 0]
+    assert ax == pytest.approx(-0.7 * G, rel=0.01)
+    assert ax == pytest.approx(res["yaw-roll"][1].acc[0, 0, 0], rel=0.01)
+    assert (sp.omega[0] == 0).all() and sp.vel[0, 0, 0] > 3.0
+    # pitch from the spring deflections under the rigid-body load transfer m a h / L (positive: nose down)
+    L = A_F + B_R
+    dF = -M_CAR * ax * H_CAR / L
+    pitch = (dF / (2 * K_F) + dF / (2 * K_R)) / L
+    th = sp.pitch[0, 0]
+    assert th > 0.0
+    assert th == pytest.approx(pitch, rel=0.05)
+    # the front load rises by the moment balance about the pitched body: m a z_cg / L plus the CG's shift
+    # ahead of the wheel centres, m g (h - r_w) sin(theta) / L
+    dfz = sp.fz[0, 0].sum() - s0.fz[0, 0].sum()
+    assert dfz > dF
+    assert dfz == pytest.approx(-M_CAR * ax * sp.z[0, 0] / L + M_CAR * G * (H_CAR - R_W) * math.sin(th) / L, rel=0.03)
+
+
+def test_symmetric_straight_run_does_not_drift():
+    v = load_vehicle("tractor-semitrailer")
+    p = dyn.build_params(v, mu=0.8, model="spatial")
+    s = dyn.initial_state(p, speed=20.0)
+    inp = dyn.Inputs.zeros(p)
+    inp.drive[:] = 3000.0
+    s = run_steps(s, inp, p, 100)
+    assert s.vel[0, 0, 0] > 20.0
+    assert np.abs(s.xyz[0, :, 1]).max() < 1e-9
+    assert np.abs(s.euler[0, :, 0]).max() < 1e-12 and np.abs(s.euler[0, :, 2]).max() < 1e-12
+    # driving pitches the tractor nose up a little; the weight stays on the wheels
+    assert s.fz[0].sum() == pytest.approx(v.total_mass_kg * G, rel=1e-3)
+
+
+def test_constraint_drift_is_small_and_shrinks_with_the_substep():
+    v = load_vehicle("car-trailer")
+    gaps = {}
+    for nsub in (10, 40):
+        p = dyn.build_params(v, mu=0.7, model="spatial")
+        s = dyn.initial_state(p, speed=15.0)
+        inp = dyn.Inputs.zeros(p)
+        inp.steer[0, 0] = math.radians(3.0)
+        worst = 0.0
+        for k in range(60):
+            if k == 20:
+                inp.brake[:, :2] = 1e4  # tractor-only braking in the turn: a violent jack-knife
+            s = dyn.step(s, inp, p, substeps=nsub)
+            worst = max(worst, float(s.drift[0]))
+            # after the projection the joint points coincide
+            g = s.xyz[0, 0] + _rot(s.euler[0, 0]) @ np.array([-2.66, 0, 0.3 - 0.5])
+            gt = s.xyz[0, 1] + _rot(s.euler[0, 1]) @ np.array([5.0, 0, 0.3 - 0.4])
+            assert np.linalg.norm(g - gt) < 1e-9
+        gaps[nsub] = worst
+        assert abs(dyn.articulation(s)[0, 0]) > math.radians(60)
+    assert gaps[10] < 1e-3
+    assert gaps[40] < gaps[10] / 4
+
+
+def _rot(e):
+    phi, th, psi = e
+    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th), math.cos(psi), math.sin(psi)
+    return np.array([[cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
+                     [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
+                     [-st, ct * sf, ct * cf]])
+
+
+def test_fixed_step_converges_to_a_fine_step_solution():
+    """4 s braked turn: 10 substeps against 160 substeps (first-order method: error falls with the substep)."""
+    v = load_vehicle("tractor-semitrailer")
+    ends = {}
+    for nsub in (10, 40, 160):
+        p = dyn.build_params(v, mu=0.8, model="spatial")
+        s = dyn.initial_state(p, speed=18.0)
+        inp = dyn.Inputs.zeros(p)
+        inp.steer[0, 0] = math.radians(3.0)
+        inp.brake[:] = 4000.0
+        ends[nsub] = run_steps(s, inp, p, 80, substeps=nsub)
+    e10 = np.linalg.norm(ends[10].xyz[0, :, :2] - ends[160].xyz[0, :, :2])
+    e40 = np.linalg.norm(ends[40].xyz[0, :, :2] - ends[160].xyz[0, :, :2])
+    assert e10 < 0.1
+    assert e40 < e10 / 2.5
+    assert abs(ends[10].yaw[0, 1] - ends[160].yaw[0, 1]) < math.radians(0.2)
+
+
+def test_batched_spatial_runs_equal_single_runs():
+    v = load_vehicle("car-trailer")
+    mus, speeds = np.array([0.4, 0.7, 0.9]), np.array([10.0, 15.0, 20.0])
+    p = dyn.build_params(v, 3, mu=mus, model="spatial")
+    s = dyn.initial_state(p, speed=speeds)
+    inp = dyn.Inputs.zeros(p)
+    inp.steer[:, 0] = [0.02, 0.04, -0.03]
+    inp.brake[:] = 300.0
+    s = run_steps(s, inp, p, 30)
+    for n in range(3):
+        pn = dyn.build_params(v, 1, mu=mus[n], model="spatial")
+        sn = dyn.initial_state(pn, speed=speeds[n])
+        i1 = dyn.Inputs(inp.steer[n:n + 1].copy(), inp.drive[n:n + 1].copy(), inp.brake[n:n + 1].copy())
+        sn = run_steps(sn, i1, pn, 30)
+        np.testing.assert_array_equal(sn.xyz[0], s.xyz[n])
+        np.testing.assert_array_equal(sn.w6[0], s.w6[n])
+
+
+def test_seed_000_braking_on_a_bend_spatial():
+    """Seed 000 section VI with the spatial model: tractor-only braking jack-knifes, all-axle braking does not."""
+    all_axles = run(load_scenario("brake-bend", {"model": "spatial"}))
+    tractor = run(load_scenario("brake-bend", {"model": "spatial", "brake_on": "tractor"}))
+    assert all_axles.ok and tractor.ok
+    assert not all_axles.summary["jackknife"] and all_axles.summary["max_abs_articulation_deg"][0] < 10
+    assert tractor.summary["jackknife"] and tractor.summary["max_abs_articulation_deg"][0] > 90
+    assert {"unit0_z", "unit1_pitch", "hitch0_fz"} <= set(all_axles.columns)
+
+
+def test_models_and_states_do_not_mix():
+    v = load_vehicle("car-trailer")
+    with pytest.raises(ValueError, match="unknown dynamics model 'rigid'"):
+        dyn.build_params(v, model="rigid")
+    sp = dyn.build_params(v, model="spatial")
+    yr = dyn.build_params(v)
+    with pytest.raises(TypeError, match="SpatialState"):
+        dyn.step(dyn.initial_state(yr), dyn.Inputs.zeros(yr), sp)
+    with pytest.raises(TypeError, match="model='spatial'"):
+        dyn.step(dyn.initial_state(sp), dyn.Inputs.zeros(sp), yr)
+    with pytest.raises(ValueError, match="model"):
+        yr.assign(0, sp)
+
+
+def test_spatial_model_needs_suspension_data():
+    d = vehicle_dict("car-trailer")
+    for a in d["units"][1]["axles"]:
+        a.pop("spring_N_per_m")
+        a["roll_stiffness_Nm_per_rad"] = 0
+    v = vehicle_from_dict(d, "no-springs")
+    dyn.build_params(v)  # the yaw-roll model does not need them
+    with pytest.raises(ValueError, match=r"units\[1\].axles\[0\]: the spatial model needs spring_N_per_m"):
+        dyn.build_params(v, model="spatial")
+
+
+@pytest.mark.parametrize("env_id", ["ArticBrakeBend-v0", "ArticTrailerSteer-v0"])
+def test_envs_run_the_spatial_model(env_id):
+    from gymnasium.utils.env_checker import check_env
+    env = gym.make(env_id, model="spatial")
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=3)
+    assert isinstance(env.unwrapped.task.state, dyn.SpatialState)
+    for _ in range(20):
+        obs, r, term, trunc, info = env.step(env.action_space.sample())
+        assert np.isfinite(obs).all() and np.isfinite(r)
+    vec = gym.make_vec(env_id, num_envs=4, model="spatial")
+    o, _ = vec.reset(seed=3)
+    np.testing.assert_array_equal(o[0], env.reset(seed=3)[0])
