@@ -23,3 +23,12 @@ def test_training_notebook_executes_on_a_tiny_budget(tmp_path, monkeypatch):
     text = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
     assert "success" in text and "driver" in text and "ebs" in text
     assert not any(o.get("output_type") == "error" for c in nb.cells for o in c.get("outputs", []))
+
+
+def test_spatial_seed000_notebook_executes(tmp_path):
+    nb = nbformat.read(NB.parent / "spatial_seed000.ipynb", as_version=4)
+    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    text = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
+    assert "brakes on tractor: max articulation" in text and "jack-knife True" in text
+    assert "trailer brakes off" in text and "steady turn" in text
+    assert not any(o.get("output_type") == "error" for c in nb.cells for o in c.get("outputs", []))
