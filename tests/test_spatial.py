@@ -103,10 +103,11 @@ def test_steady_turn_roll_equals_the_yaw_roll_model_with_the_same_roll_axis():
         inp.steer[0, 0] = math.radians(1.5)
         res[model] = run_steps(dyn.initial_state(p, speed=15.0), inp, p, 160)
     sp, yr = res["spatial"], res["yaw-roll"]
-    np.testing.assert_allclose(sp.vel[0, :, 2], yr.vel[0, :, 2], rtol=0.01)
-    np.testing.assert_allclose(sp.acc[0, :, 1], yr.acc[0, :, 1], rtol=0.02)
-    np.testing.assert_allclose(sp.roll[0], yr.roll[0], rtol=0.05)
-    np.testing.assert_allclose(dyn.articulation(sp), dyn.articulation(yr), rtol=0.02)
+    np.testing.assert_allclose(sp.vel[0, :, 2], yr.vel[0, :, 2], rtol=0.005)
+    np.testing.assert_allclose(sp.acc[0, :, 1], yr.acc[0, :, 1], rtol=0.005)
+    np.testing.assert_allclose(sp.roll[0], yr.roll[0], rtol=0.01)
+    np.testing.assert_allclose(dyn.articulation(sp), dyn.articulation(yr), rtol=0.005)
+    assert sp.roll[0, 0] > math.radians(3)
 
 
 def test_braking_decelerates_at_mu_g_pitches_nose_down_and_loads_the_front_axle():
@@ -196,8 +197,8 @@ def test_fixed_step_converges_to_a_fine_step_solution():
         ends[nsub] = run_steps(s, inp, p, 80, substeps=nsub)
     e10 = np.linalg.norm(ends[10].xyz[0, :, :2] - ends[160].xyz[0, :, :2])
     e40 = np.linalg.norm(ends[40].xyz[0, :, :2] - ends[160].xyz[0, :, :2])
-    assert e10 < 0.1
-    assert e40 < e10 / 2.5
+    assert e10 < 0.1  # 6.8 cm after 54 m
+    assert e40 < e10 / 3  # 1.4 cm
     assert abs(ends[10].yaw[0, 1] - ends[160].yaw[0, 1]) < math.radians(0.2)
 
 
@@ -267,3 +268,13 @@ def test_envs_run_the_spatial_model(env_id):
     vec = gym.make_vec(env_id, num_envs=4, model="spatial")
     o, _ = vec.reset(seed=3)
     np.testing.assert_array_equal(o[0], env.reset(seed=3)[0])
+
+
+@pytest.mark.parametrize("vehicle", ["a-double", "b-double"])
+def test_multi_unit_offtracking_agrees_with_the_yaw_roll_model(vehicle):
+    """Drawbar dolly (a-double) and B-link (b-double) chains: steady circle at 10 km/h, both models."""
+    res = {m: run(load_scenario("circle", {"model": m, "vehicle": vehicle, "duration_s": 60.0})) for m in dyn.MODELS}
+    a = np.array(res["spatial"].summary["final_offtracking_m"])
+    b = np.array(res["yaw-roll"].summary["final_offtracking_m"])
+    assert np.all(np.abs(b) > 0.3)
+    np.testing.assert_allclose(a, b, rtol=0.05, atol=0.02)
