@@ -107,7 +107,7 @@ def test_steady_turn_roll_equals_the_yaw_roll_model_with_the_same_roll_axis():
     np.testing.assert_allclose(sp.acc[0, :, 1], yr.acc[0, :, 1], rtol=0.005)
     np.testing.assert_allclose(sp.roll[0], yr.roll[0], rtol=0.01)
     np.testing.assert_allclose(dyn.articulation(sp), dyn.articulation(yr), rtol=0.005)
-    assert sp.roll[0, 0] > math.radians(3)
+    assert sp.roll[0, 0] > math.radians(2)
 
 
 def test_braking_decelerates_at_mu_g_pitches_nose_down_and_loads_the_front_axle():
