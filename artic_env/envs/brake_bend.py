@@ -54,7 +54,8 @@ Truncated after ``max_episode_steps`` (400, 20 s). ``info['is_success']``, ``inf
 
 ## Arguments
 ``gymnasium.make("ArticBrakeBend-v0", vehicle="tractor-semitrailer", model="yaw-roll", render_mode=None,
-**overrides)``; every key of ``configs/envs/ArticBrakeBend-v0.yaml`` can be overridden, e.g.
+**overrides)``; ``model="spatial"`` runs seed 000's 6-DOF model; every key of
+``configs/envs/ArticBrakeBend-v0.yaml`` can be overridden, e.g.
 ``mu=[0.3, 0.3]``, ``laden_probability=1.0``.
 
 ## Version history

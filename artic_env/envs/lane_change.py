@@ -28,6 +28,11 @@ steps. At the end ``info['rearward_amplification']`` (peak |a_y| of the rearmost
 and ``info['max_offtracking_m']``; ``is_success`` when rearward amplification <= 2.0 and off-tracking
 <= 0.8 m (Swedish PBS proposal: 2.4 and 0.8 m).
 
+## Arguments
+``gymnasium.make("ArticLaneChange-v0", vehicle="a-double", model="yaw-roll", render_mode=None, **overrides)``;
+``model="spatial"`` runs seed 000's 6-DOF model; every key of ``configs/envs/ArticLaneChange-v0.yaml`` can be
+overridden.
+
 ## Version history
 - v0: first release.
 """

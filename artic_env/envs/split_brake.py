@@ -29,6 +29,11 @@ Success: tractor below ``success_speed_kmh`` with every unit inside the lane. Fa
 rear end beyond ``lane_half_width_m``, jack-knife, rollover. Truncated after 400 steps. ``info`` adds
 ``stop_distance_m`` (at success) and ``failure``.
 
+## Arguments
+``gymnasium.make("ArticSplitBrake-v0", vehicle="tractor-semitrailer", model="yaw-roll", render_mode=None,
+**overrides)``; ``model="spatial"`` runs seed 000's 6-DOF model; every key of
+``configs/envs/ArticSplitBrake-v0.yaml`` can be overridden.
+
 ## Version history
 - v0: first release.
 """

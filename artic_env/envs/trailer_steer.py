@@ -38,7 +38,8 @@ truncated after ``max_episode_steps`` (1200, 60 s; success judged the same way).
 
 ## Arguments
 ``gymnasium.make("ArticTrailerSteer-v0", vehicle=..., model="yaw-roll", render_mode=None, **overrides)``,
-overrides from ``configs/envs/ArticTrailerSteer-v0.yaml`` (e.g. ``routes=["roundabout"]``).
+overrides from ``configs/envs/ArticTrailerSteer-v0.yaml`` (e.g. ``routes=["roundabout"]``); ``model="spatial"``
+runs seed 000's 6-DOF model.
 
 ## Version history
 - v0: first release.
