@@ -278,3 +278,47 @@ def test_multi_unit_offtracking_agrees_with_the_yaw_roll_model(vehicle):
     b = np.array(res["yaw-roll"].summary["final_offtracking_m"])
     assert np.all(np.abs(b) > 0.3)
     np.testing.assert_allclose(a, b, rtol=0.05, atol=0.02)
+
+
+def _flat(s):
+    return np.concatenate([s.xyz[0].ravel(), s.euler[0].ravel(), s.w6[0].ravel(), s.omega[0].ravel()])
+
+
+def test_stepping_agrees_with_a_tight_scipy_reference():
+    """4 s braked, steered run of the tractor-semitrailer: the fixed-step kernel against solve_ivp (Radau,
+    rtol 1e-9) of the continuous right-hand side; first-order convergence."""
+    from scipy.integrate import solve_ivp
+    from artic_env.dynamics import spatial
+    v = load_vehicle("tractor-semitrailer")
+    p = dyn.build_params(v, mu=0.8, model="spatial")
+    s0 = dyn.initial_state(p, speed=18.0)
+    s0.steer[0, 0] = math.radians(2.0)  # steering held (the reference has no rate limit)
+    i = dyn.Inputs.zeros(p)
+    i.steer[0, 0] = math.radians(2.0)
+    i.brake[:] = 3000.0  # rolling: no wheel locks
+
+    def f(t, x):
+        out = np.zeros_like(x)
+        spatial.rhs_single(x, s0.steer[0], 0.0, i.brake[0], p.unit[0], p.axle[0], p.coup[0], p.mu[0], p.misc[0],
+                           p.sunit[0], p.siinv[0], p.swheel[0], p.axle_unit, p.tyre_model, out)
+        return out
+
+    T = 4.0
+    ref = solve_ivp(f, (0, T), _flat(s0), method="Radau", rtol=1e-9, atol=1e-9).y[:, -1]
+    U = p.n_units
+    errs = []
+    for nsub in (10, 40):
+        x = _flat(run_steps(s0, i, p, int(T / 0.05), substeps=nsub))
+        pos_err = max(np.abs(x[3 * k:3 * k + 2] - ref[3 * k:3 * k + 2]).max() for k in range(U))
+        errs.append(pos_err)
+        if nsub == 10:
+            assert pos_err < 0.06  # after 60 m of curved, braked travel
+            assert np.degrees(np.abs(x[3 * U:6 * U] - ref[3 * U:6 * U]).max()) < 0.05  # roll, pitch, yaw
+            assert np.abs(x[6 * U:12 * U] - ref[6 * U:12 * U]).max() < 5e-3  # body velocities
+    assert errs[1] < errs[0] / 3.0
+    # the reference keeps the joint closed without any projection: the constraint solve is consistent
+    xyz = ref[:3 * U].reshape(U, 3)
+    eul = ref[3 * U:6 * U].reshape(U, 3)
+    g0 = xyz[0] + _rot(eul[0]) @ np.array([v.couplings[0].front_x_m, 0, v.couplings[0].height_m - v.units[0].cg_height_m])
+    g1 = xyz[1] + _rot(eul[1]) @ np.array([v.couplings[0].rear_x_m, 0, v.couplings[0].height_m - v.units[1].cg_height_m])
+    assert np.linalg.norm(g0 - g1) < 1e-5

@@ -518,3 +518,68 @@ def planar_outputs(xyz, euler, w6, hitch3, pos, yaw, roll, vel, hitch):
             s = math.sin(psi)
             hitch[n, k, 0] = c * hitch3[n, k, 0] + s * hitch3[n, k, 1]
             hitch[n, k, 1] = -s * hitch3[n, k, 0] + c * hitch3[n, k, 1]
+
+
+@njit(cache=True, error_model="numpy")
+def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw, axle_unit, model, out):
+    """Continuous-time right-hand side for one environment (reference integration with scipy).
+
+    x = [xyz (U*3), euler (U*3), w6 (U*6), omega (A*2)], steering held at ``steer_axle``. The normal loads
+    use the tyre forces of the same instant (two fixed-point passes) where the stepping kernel takes them
+    from the previous substep; the joints are enforced at acceleration level only (no projection)."""
+    U = un.shape[0]
+    A = ax.shape[0]
+    C = cp.shape[0]
+    xyz = x[0:3 * U].copy().reshape((U, 3))
+    euler = x[3 * U:6 * U].copy().reshape((U, 3))
+    w6 = x[6 * U:12 * U].copy().reshape((U, 6))
+    o = 12 * U
+    omega = x[o:o + 2 * A].copy().reshape((A, 2))
+    Rm = np.zeros((U, 3, 3))
+    for i in range(U):
+        _rotation(euler[i, 0], euler[i, 1], euler[i, 2], Rm[i])
+    dw = np.zeros((A, 2))
+    cw = np.ones((A, 2))
+    swh = np.zeros((A, 2))
+    _wheel_steer(steer_axle, ax, A, dw, cw, swh)
+    kin = np.zeros((A, 2, 6))
+    fx = np.zeros((A, 2))
+    fy = np.zeros((A, 2))
+    fzq = np.zeros((A, 2))
+    fz = np.zeros((A, 2))
+    vlow = ms[M_VLOW]
+    for _ in range(3):
+        _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fx, fy, kin, fzq, fz)
+        for a in range(A):
+            for s in range(2):
+                sx, sy = wheel_slips(kin[a, s, 4], kin[a, s, 5], omega[a, s], ax[a, A_R], vlow)
+                fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[a, s], mu[a, s], ax[a, A_CS], ax[a, A_CA])
+    f = np.zeros((U, 6))
+    a0 = np.zeros((U, 6))
+    acc = np.zeros((U, 6))
+    e = np.zeros((U, max(C, 1), 3, 6))
+    S = np.zeros((max(3 * C, 1), max(3 * C, 1)))
+    b = np.zeros(max(3 * C, 1))
+    lam = np.zeros((max(C, 1), 3))
+    _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, ms, axle_unit, U, A, C,
+                   f, a0, e, S, b, acc, lam)
+    for i in range(U):
+        vx, vy, vz = _mv(Rm[i], w6[i, 0], w6[i, 1], w6[i, 2])
+        out[3 * i] = vx
+        out[3 * i + 1] = vy
+        out[3 * i + 2] = vz
+        p, q, r = w6[i, 3], w6[i, 4], w6[i, 5]
+        phi, th = euler[i, 0], euler[i, 1]
+        qr = q * math.sin(phi) + r * math.cos(phi)
+        out[3 * U + 3 * i] = p + math.tan(th) * qr
+        out[3 * U + 3 * i + 1] = q * math.cos(phi) - r * math.sin(phi)
+        out[3 * U + 3 * i + 2] = qr / math.cos(th)
+        for k in range(6):
+            out[6 * U + 6 * i + k] = acc[i, k]
+    td = min(max(drive, -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
+    for a in range(A):
+        for s in range(2):
+            tb = min(max(brake[a, s], 0.0), ax[a, A_TBMAX])
+            sg = 1.0 if omega[a, s] > 0 else (-1.0 if omega[a, s] < 0 else 0.0)
+            tw = _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[a, s])
+            out[o + 2 * a + s] = (tw - tb * sg - ax[a, A_R] * fx[a, s]) / ax[a, A_IW]
