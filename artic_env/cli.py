@@ -89,9 +89,11 @@ def cmd_train(args) -> int:
 
 def cmd_evaluate(args) -> int:
     from agents.evaluate import run
+    from .scenarios import ScenarioError, parse_set
     try:
-        run(args.env_id, args.controller, args.episodes, args.seed, args.json, args.plot)
-    except (ValueError, FileNotFoundError) as e:
+        env_kwargs = parse_set(args.set or [])
+        run(args.env_id, args.controller, args.episodes, args.seed, args.json, args.plot, env_kwargs=env_kwargs)
+    except (ValueError, TypeError, FileNotFoundError, ScenarioError) as e:
         print(f"artic: error: {e}", file=sys.stderr)
         return 2
     return 0
@@ -131,6 +133,8 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="write the metrics here")
     p.add_argument("--plot", help="write trajectories and time histories of a few episodes here")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="environment keyword, e.g. model=spatial or vehicle=b-double (repeatable)")
     p.set_defaults(func=cmd_evaluate)
     args = ap.parse_args(argv)
     return args.func(args)

@@ -71,3 +71,15 @@ def test_list_names_scenarios_and_vehicles(capsys):
     out = capsys.readouterr().out
     for name in ("brake-bend", "roundabout-450", "pbs-low-speed-turn", "split-brake", "a-triple", "car-trailer"):
         assert name in out
+
+
+def test_evaluate_takes_environment_keywords(tmp_path, capsys):
+    out = tmp_path / "e.json"
+    assert main(["evaluate", "ArticBrakeBend-v0", "--controller", "ebs", "--episodes", "4", "--seed", "5",
+                 "--set", "model=spatial", "--json", str(out)]) == 0
+    import json
+    res = json.loads(out.read_text())
+    assert res["controller"] == "ebs" and res["episodes"] == 4
+    assert main(["evaluate", "ArticBrakeBend-v0", "--controller", "ebs", "--episodes", "2",
+                 "--set", "model=rigid"]) == 2
+    assert "model 'rigid'" in capsys.readouterr().err
