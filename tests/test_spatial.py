@@ -322,3 +322,15 @@ def test_stepping_agrees_with_a_tight_scipy_reference():
     g0 = xyz[0] + _rot(eul[0]) @ np.array([v.couplings[0].front_x_m, 0, v.couplings[0].height_m - v.units[0].cg_height_m])
     g1 = xyz[1] + _rot(eul[1]) @ np.array([v.couplings[0].rear_x_m, 0, v.couplings[0].height_m - v.units[1].cg_height_m])
     assert np.linalg.norm(g0 - g1) < 1e-5
+
+
+def test_combined_slip_tyre_option_with_the_spatial_model():
+    """The linear tyre is car-trailer's own; the brush (combined-slip) tyre is one vehicle key away."""
+    sc = load_scenario("brake-bend", {"model": "spatial", "brake_on": "tractor", "vehicle.tyre_model": "brush"})
+    assert sc.vehicle.tyre_model == "brush"
+    res = run(sc)
+    assert res.ok and res.summary["jackknife"]
+    p = dyn.build_params(sc.vehicle, mu=0.7, model="spatial")
+    assert p.tyre_model == 0
+    slip = res.columns["unit0_axle0L_slip"]
+    assert slip.min() < -0.99  # the tractor's wheels lock
