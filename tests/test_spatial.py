@@ -334,3 +334,22 @@ def test_combined_slip_tyre_option_with_the_spatial_model():
     assert p.tyre_model == 0
     slip = res.columns["unit0_axle0L_slip"]
     assert slip.min() < -0.99  # the tractor's wheels lock
+
+
+def test_a_spatial_rollover_lifts_the_wheels_then_stops_with_a_clear_error(tmp_path):
+    """A semitrailer with its CG raised to 2.6 m in a 50 m circle at 55 km/h capsizes in the spatial model
+    (the yaw-roll model only lifts its wheels). The run keeps its rows and names the cause."""
+    res = run(load_scenario("circle", {"model": "spatial", "radius_m": 50.0, "speed_kmh": 55.0, "mu": 0.9,
+                                       "duration_s": 40.0, "vehicle.units.1.cg_height_m": 2.6}))
+    assert isinstance(res.error, dyn.TippedOverError)
+    assert "tipped over" in str(res.error) and res.error.env == 0
+    assert res.summary["rollover"]
+    t_roll = dict(res.events)["rollover"]
+    assert t_roll < res.columns["t"][-1]  # the wheels lifted before the body tipped
+    assert abs(np.degrees(res.columns["unit1_roll"][-1])) > 30
+    assert np.isfinite(np.column_stack(list(res.columns.values()))).all()
+    from artic_env.cli import main
+    assert main(["simulate", "circle", "--quiet", "--set", "model=spatial", "--set", "radius_m=50", "--set",
+                 "speed_kmh=55", "--set", "mu=0.9", "--set", "vehicle.units.1.cg_height_m=2.6",
+                 "--csv", str(tmp_path / "r.csv")]) == 1
+    assert (tmp_path / "r.csv").read_text().count("\n") > 50

@@ -35,6 +35,15 @@ class NonFiniteStateError(FloatingPointError):
                          "(NaN, infinite or diverging; a smaller dt or more substeps may help)")
 
 
+class TippedOverError(NonFiniteStateError):
+    """A unit of the spatial model has rolled or pitched past 80 degrees: it has tipped over, and the model
+    (wheels on the ground, no body-ground contact) ends there."""
+
+    def __init__(self, env: int, time: float, quantity: str, partial=None):
+        self.env, self.time, self.quantity = env, time, quantity
+        FloatingPointError.__init__(self, f"environment {env} tipped over at t = {time:.3f} s: {quantity}")
+
+
 @dataclass
 class State:
     t: np.ndarray  # (N,) s
@@ -185,18 +194,22 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
 
 
 _QUANTITIES = ("tractor position", "yaw or roll angle", "unit velocity", "wheel speed", "normal load or tyre force",
-               "coupling force", "unit height or pitch (beyond 80 deg: the body has tipped over)")
+               "coupling force", "a unit's roll or pitch passed 80 deg (the spatial model has no "
+               "body-ground contact; the rows up to here are valid)")
+TIPPED_RAD = math.radians(80.0)
 
 
 def check_finite(s: State, before: State | None = None) -> None:
     n, q = yawroll.first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
-    if n < 0 and isinstance(s, SpatialState):
-        bad = ~np.isfinite(s.xyz).all(axis=(1, 2)) | (np.abs(s.euler[:, :, 1]).max(axis=1) > 1.4)
-        if bad.any():
-            n, q = int(np.argmax(bad)), 6
+    if isinstance(s, SpatialState):
+        # a body tilted past 80 degrees has tipped over: the model has no body-ground contact beyond that,
+        # so stop there (this is the cause when the state later diverges)
+        tipped = (np.abs(s.euler[:, :, :2]) > TIPPED_RAD).any(axis=(1, 2)) | ~np.isfinite(s.xyz).all(axis=(1, 2))
+        if tipped.any() and (n < 0 or int(np.argmax(tipped)) <= n):
+            n, q = int(np.argmax(tipped)), 6
     if n >= 0:
         t = float(before.t[n]) if before is not None else float(s.t[n])
-        raise NonFiniteStateError(int(n), t, _QUANTITIES[q])
+        raise (TippedOverError if q == 6 else NonFiniteStateError)(int(n), t, _QUANTITIES[q])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -250,5 +263,5 @@ def articulation(state: State) -> np.ndarray:
 
 
 __all__ = ["State", "SpatialState", "Inputs", "Params", "build_params", "initial_state", "step", "static_loads", "geometry",
-           "articulation", "unit_positions", "NonFiniteStateError", "DEFAULT_DT", "DEFAULT_SUBSTEPS", "MODELS",
+           "articulation", "unit_positions", "NonFiniteStateError", "TippedOverError", "DEFAULT_DT", "DEFAULT_SUBSTEPS", "MODELS",
            "T_FX", "T_FY", "T_SLIP", "T_ALPHA", "T_FZQS", "T_FZ", "G"]
