@@ -213,7 +213,8 @@ def frame_columns(state: dyn.State, params, geo: dict, offtracking: np.ndarray) 
         cols[f"hitch{j}_fy"] = state.hitch[:, j, 1]
         if isinstance(state, dyn.SpatialState):
             cols[f"hitch{j}_fz"] = state.hitch3[:, j, 2]
-            cols[f"hitch{j}_drift_m"] = state.drift
+    if isinstance(state, dyn.SpatialState) and C:
+        cols["joint_drift_m"] = state.drift
     k_in_unit = {}
     for a in range(params.n_axles):
         i = int(params.axle_unit[a])

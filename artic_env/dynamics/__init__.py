@@ -18,7 +18,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .params import (A_HT, A_R, A_X, C_XF, C_XR, C_Z, G, MODELS, Params, U_H, U_XF, U_XR, build_params)
+from .params import (A_HT, A_R, A_X, C_XF, C_XR, C_Z, G, MODELS, SU_H, Params, U_XF, U_XR, build_params)
 from . import spatial, yawroll
 from .yawroll import NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP
 
@@ -86,6 +86,7 @@ class SpatialState(State):
     w6: np.ndarray = None  # (N, U, 6) body-frame u, v, w (m/s) and p, q, r (rad/s)
     hitch3: np.ndarray = None  # (N, C, 3) joint force on the trailing unit, world frame, N
     drift: np.ndarray = None  # (N,) largest joint gap the projection removed during the last step, m
+    lifted_s: np.ndarray = None  # (N, U) how long each unit has had every wheel of one side off the ground, s
 
     @property
     def pitch(self) -> np.ndarray:
@@ -140,13 +141,13 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
     st.tyre[..., T_FZ] = st.fz
     if params.model == "spatial":
         cg = unit_positions(st, params)
-        xyz = np.concatenate([cg, params.unit[:, :, U_H][:, :, None]], axis=2)
+        xyz = np.concatenate([cg, params.sunit[:, :, SU_H][:, :, None]], axis=2)
         euler = np.zeros((N, U, 3))
         euler[:, :, 2] = st.yaw
         w6 = np.zeros((N, U, 6))
         w6[:, :, 0] = speed[:, None]
         st = SpatialState(*(getattr(st, f.name) for f in fields(State)), xyz=xyz, euler=euler, w6=w6,
-                          hitch3=np.zeros((N, max(C, 0), 3)), drift=np.zeros(N))
+                          hitch3=np.zeros((N, max(C, 0), 3)), drift=np.zeros(N), lifted_s=np.zeros((N, U)))
     return st
 
 
@@ -180,6 +181,7 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
                             params.siinv, params.swheel, params.axle_unit, params.tyre_model, float(dt),
                             int(substeps))
         spatial.planar_outputs(s.xyz, s.euler, s.w6, s.hitch3, s.pos, s.yaw, s.roll, s.vel, s.hitch)
+        _update_lift(s, params.axle_unit, float(dt))
         check_finite(s, state)
         return s
     if isinstance(s, SpatialState):
@@ -195,18 +197,35 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
 
 _QUANTITIES = ("tractor position", "yaw or roll angle", "unit velocity", "wheel speed", "normal load or tyre force",
                "coupling force", "a unit's roll or pitch passed 80 deg (the spatial model has no "
-               "body-ground contact; the rows up to here are valid)")
+               "body-ground contact; the rows up to here are valid)", "a unit's roll or pitch or its position")
 TIPPED_RAD = math.radians(80.0)
+
+
+def _capsized(s: "SpatialState", before, n: int) -> bool:
+    """Did environment n tip over rather than diverge numerically? Every quantity is finite and the unit past
+    80 degrees had had every wheel of one side off the ground for at least half a second (a physical
+    capsize: lift-off, then the roll grows; a numerical blow-up gets there within a few steps)."""
+    if not isinstance(before, SpatialState) or not np.isfinite(s.xyz[n]).all():
+        return False
+    over = np.abs(s.euler[n, :, :2]).max(axis=1) > TIPPED_RAD
+    return bool((before.lifted_s[n][over] >= 0.5).any())
+
+
+def _update_lift(s: "SpatialState", axle_unit, dt: float) -> None:
+    for i in range(s.lifted_s.shape[1]):
+        fz = s.fz[:, np.asarray(axle_unit) == i]
+        side = (fz[:, :, 0] <= 0).all(axis=1) | (fz[:, :, 1] <= 0).all(axis=1)
+        s.lifted_s[:, i] = np.where(side, s.lifted_s[:, i] + dt, 0.0)
 
 
 def check_finite(s: State, before: State | None = None) -> None:
     n, q = yawroll.first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
     if isinstance(s, SpatialState):
-        # a body tilted past 80 degrees has tipped over: the model has no body-ground contact beyond that,
-        # so stop there (this is the cause when the state later diverges)
-        tipped = (np.abs(s.euler[:, :, :2]) > TIPPED_RAD).any(axis=(1, 2)) | ~np.isfinite(s.xyz).all(axis=(1, 2))
-        if tipped.any() and (n < 0 or int(np.argmax(tipped)) <= n):
-            n, q = int(np.argmax(tipped)), 6
+        bad = (np.abs(s.euler[:, :, :2]) > TIPPED_RAD).any(axis=(1, 2)) | ~np.isfinite(s.xyz).all(axis=(1, 2))
+        if bad.any() and (n < 0 or int(np.argmax(bad)) <= n):
+            n, q = int(np.argmax(bad)), 7
+            if _capsized(s, before, n):
+                q = 6
     if n >= 0:
         t = float(before.t[n]) if before is not None else float(s.t[n])
         raise (TippedOverError if q == 6 else NonFiniteStateError)(int(n), t, _QUANTITIES[q])

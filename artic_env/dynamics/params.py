@@ -24,15 +24,16 @@ NU = 13
  A_XS, A_NT) = range(15)
 NA = 15
 # coupling fields
-C_XF, C_XR, C_Z, C_KROLL, C_VERT = range(5)
-NC = 5
+C_XF, C_XR, C_Z, C_KROLL, C_VERT, C_SVERT = range(6)
+NC = 6  # C_SVERT: the spatial model's joint carries vertical force (a fifth wheel or ball; a drawbar only
+        # when the trailing unit has a single axle position and needs it for pitch)
 # misc per environment
 M_GRADE, M_CAMBER, M_VLOW, M_TAUFZ, M_MAXDRIVE, M_MAXPOWER = range(6)
 NM = 6
 
 # spatial model (seed 000): body inertia per unit, suspension per wheel side
-SU_IXX, SU_IYY, SU_IZZ, SU_IXZ = range(4)
-NSU = 4
+SU_IXX, SU_IYY, SU_IZZ, SU_IXZ, SU_H = range(5)  # SU_H: height of the body's CG (sprung and unsprung mass)
+NSU = 5
 SW_K, SW_B, SW_F0, SW_ZS = range(4)  # spring N/m, damper N s/m, static spring force N, attachment z (body) m
 NSW = 4
 
@@ -187,19 +188,26 @@ def _support_rows(v: Vehicle, axle: np.ndarray, axle_unit: np.ndarray, coup: np.
 
 
 def _spatial_rows(v: Vehicle, axle: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Spatial-model rows: body inertia (whole unit about its CG; the unsprung masses are lumped into the
-    body, as seed 000 neglects them), its inverse, and per wheel side the spring, the damper and the
-    attachment height (the wheel centre at the static ride height, so the strut deflection is 0 there).
-    The static spring forces are filled in by :func:`build_params` from the static loads."""
+    """Spatial-model rows: one rigid body per unit (seed 000 neglects unsprung masses; a truck's are
+    lumped into the body at its wheel-centre height, so the body's CG sits at (m_s h + m_u r) / m and its
+    roll and pitch inertias gain the parallel-axis terms), the inverse inertia, and per wheel side the
+    spring, the damper and the attachment height (the wheel centre at the static ride height, so the strut
+    deflection is 0 there). The static spring forces are filled in by :func:`build_params`."""
     U = v.n_units
     sunit = np.zeros((U, NSU))
     siinv = np.zeros((U, 3, 3))
     sw = np.zeros((v.n_axles, 2, NSW))
     g = 0
     for i, u in enumerate(v.units):
-        iyy = u.pitch_inertia_kgm2 if u.pitch_inertia_kgm2 is not None else u.yaw_inertia_kgm2
-        sunit[i] = [u.roll_inertia_kgm2, iyy, u.yaw_inertia_kgm2, u.roll_yaw_product_kgm2]
-        Ib = np.array([[u.roll_inertia_kgm2, 0.0, -u.roll_yaw_product_kgm2], [0.0, iyy, 0.0],
+        rows = list(range(g, g + len(u.axles)))
+        r_w = float(np.mean(axle[rows, A_R]))
+        mu_ = u.mass_kg - u.sprung_mass_kg
+        hb = (u.sprung_mass_kg * u.cg_height_m + mu_ * r_w) / u.mass_kg
+        extra = u.sprung_mass_kg * (u.cg_height_m - hb) ** 2 + mu_ * (hb - r_w) ** 2
+        iyy = (u.pitch_inertia_kgm2 if u.pitch_inertia_kgm2 is not None else u.yaw_inertia_kgm2) + extra
+        ixx = u.roll_inertia_kgm2 + extra
+        sunit[i] = [ixx, iyy, u.yaw_inertia_kgm2, u.roll_yaw_product_kgm2, hb]
+        Ib = np.array([[ixx, 0.0, -u.roll_yaw_product_kgm2], [0.0, iyy, 0.0],
                        [-u.roll_yaw_product_kgm2, 0.0, u.yaw_inertia_kgm2]])
         if np.linalg.cond(Ib) > 1e12 or np.any(np.linalg.eigvalsh(Ib) <= 0):
             raise ValueError(f"{v.path}: units[{i}]: inertia tensor is not positive definite")
@@ -215,7 +223,7 @@ def _spatial_rows(v: Vehicle, axle: np.ndarray) -> tuple[np.ndarray, np.ndarray,
             bb = a.damper_Ns_per_m if a.damper_Ns_per_m is not None else 2.0 * u.roll_damping_Nms_per_rad / sum_t2
             sw[g, :, SW_K] = kk
             sw[g, :, SW_B] = bb
-            sw[g, :, SW_ZS] = axle[g, A_R] - u.cg_height_m
+            sw[g, :, SW_ZS] = axle[g, A_R] - hb
             g += 1
     return sunit, siinv, sw
 
@@ -245,7 +253,9 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
         unit, uminv = _unit_rows(v)
         axle = _axle_rows(v)
         coup = np.array([[c.front_x_m, c.rear_x_m, c.height_m, c.roll_stiffness_Nm_per_rad,
-                          1.0 if c.carries_load else 0.0] for c in v.couplings], dtype=float).reshape(-1, NC)
+                          1.0 if c.carries_load else 0.0,
+                          1.0 if (c.carries_load or len({a.x_m for a in v.units[j + 1].axles}) < 2) else 0.0]
+                         for j, c in enumerate(v.couplings)], dtype=float).reshape(-1, NC)
         units.append(unit); axles.append(axle); coups.append(coup); uminvs.append(uminv)
         usups.append(_support_rows(v, axle, axle_unit, coup))
         su, si, sw = _spatial_rows(v, axle) if model == "spatial" else _spatial_rows_or_zero(v, axle)
@@ -265,9 +275,26 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
     p.mu[:] = _mu_array(mu, p.mu.shape)
     _check_mu(p.mu)
     if model == "spatial":  # spring preloads: the static loads hold at the design ride height
-        from . import static_loads
-        p.swheel[..., SW_F0] = static_loads(p)
+        p.swheel[..., SW_F0] = _spatial_static_loads(p)
     return p
+
+
+def _spatial_static_loads(p: Params) -> np.ndarray:
+    """Static wheel loads for the spatial model's spring preloads. As :func:`static_loads`, except that a unit
+    whose axles form one load-sharing group and which hangs on a drawbar (a dolly: its drawbar carries no
+    vertical force) balances its pitch over its individual axles, as its springs do."""
+    from . import static_loads
+    q = p.copy()
+    for n in range(p.n_envs):
+        changed = False
+        for i in range(1, p.n_units):
+            ax_i = np.nonzero(p.axle_unit == i)[0]
+            if q.usup[n, i, 3] < 0 and p.coup[n, i - 1, C_SVERT] == 0 and np.ptp(p.axle[n, ax_i, A_X]) > 1e-6:
+                q.axle[n, ax_i, A_XS] = p.axle[n, ax_i, A_X]
+                changed = True
+        if changed:
+            q.usup[n] = _support_rows(p.vehicles[n] if p.vehicles else p.vehicle, q.axle[n], p.axle_unit, q.coup[n])
+    return static_loads(q)
 
 
 def _spatial_rows_or_zero(v: Vehicle, axle: np.ndarray):

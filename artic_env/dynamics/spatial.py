@@ -36,9 +36,10 @@ design CG heights. Along the strut the massless wheel is in balance, F_ground . 
 the normal load F_z = (F_s - F_h . e_z) / e_z,z (F_h: the tyre's horizontal force, taken from the
 previous substep); F_z < 0 means the wheel lifts and it carries nothing. The ground force acts on the
 body at the contact point (eq 11). Where an axle's roll centre is above the ground (truck data from
-seed 001), the lateral part of the tyre force, across the unit's heading, acts at the roll-centre height
-above the contact point instead: that is what a roll centre means, and with the car-trailer's roll
-centres at ground level the model is exactly seed 000's.
+seed 001), its links carry part of the lateral load transfer: the wheel loads get -+ F_lat h_rc / T
+(F_lat the axle's lateral force across the unit's heading, h_rc the roll-centre height, T the track),
+which is the same moment on the body as the lateral force acting at the roll centre, so the springs see
+only the rest. With the car-trailer's roll centres at ground level the model is exactly seed 000's.
 
 Tyres, wheel spin, brakes and steering are those of the yaw-roll core: the same backward-Euler wheel
 update (:func:`artic_env.dynamics.yawroll._wheel_implicit`), tyre models of :mod:`artic_env.tyres`
@@ -57,14 +58,21 @@ s_r = (x_r, 0, z_c - h_trail) of the trailing unit coincide. Differentiated twic
 with the joint force lambda (world frame) acting on the trailing unit and -lambda on the leading one.
 As in the yaw-roll core, the body accelerations are eliminated (their 6 x 6 mass matrices are block
 diagonal) and the 3C x 3C system for the joint forces is solved each substep: one formulation for any
-chain. A fifth wheel also couples roll, with the moment K_c (phi_trail - phi_lead) about the leading
-unit's x axis (a ball or drawbar does not).
+chain. A fifth wheel also couples roll: the moment K_c Delta about the leading unit's x axis, Delta the
+tilt of the trailing unit's vertical axis about that axis, atan2(-z_t . y_l, z_t . z_l) (at zero
+articulation the roll difference; at 90 degrees the trailer's roll is the fifth wheel's free pitch). A
+ball does not couple roll. A drawbar is pinned to its dolly for pitch, so it carries no vertical force
+(lambda_z = 0; the dolly stands on its own axles, whose spring preloads balance its pitch over each
+axle), unless the trailing unit has a single axle position and needs it for pitch.
 
 Integration and drift
 ---------------------
 Semi-implicit Euler with substeps (velocities, then angles and positions from the new velocities).
 After each substep the trailing units are moved back onto their joints, front to back: position by the
-gap between the two joint points, CG velocity by the difference of the joint points' velocities. The
+gap between the two joint points, CG velocity by the difference of the joint points' velocities (for a
+drawbar the horizontal components only: its eye rides up and down against the hitch as the dolly
+pitches). The correction goes to the trailing unit alone rather than mass-weighted, a simplification
+that is harmless at the size of the gaps. The
 largest gap removed in a step is reported (``SpatialState.drift``): it is the integrator's constraint
 error, O(h^2) per substep, and the tests bound it.
 """
@@ -77,8 +85,8 @@ from numba import njit
 
 from ..tyres import tyre_force, wheel_slips
 from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_SMAX, A_SRATE, A_TBMAX, A_X,
-                     C_KROLL, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE, M_MAXDRIVE, M_MAXPOWER, M_VLOW,
-                     SW_B, SW_F0, SW_K, SW_ZS, U_H, U_M)
+                     C_KROLL, C_SVERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE, M_MAXDRIVE, M_MAXPOWER, M_VLOW,
+                     SU_H, SW_B, SW_F0, SW_K, SW_ZS, U_M)
 from .yawroll import (NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, _drive_torque, _solve_inplace,
                       _wheel_implicit, _wheel_steer)
 
@@ -122,23 +130,32 @@ def _mtv(R, x0, x1, x2):
 
 
 @njit(cache=True, error_model="numpy")
-def _joint_point(cp, un, j, leading):
+def _joint_point(cp, su, j, leading):
     """Body-frame joint point of coupling j on its leading (True) or trailing unit."""
     if leading:
-        return cp[j, C_XF], 0.0, cp[j, C_Z] - un[j, U_H]
-    return cp[j, C_XR], 0.0, cp[j, C_Z] - un[j + 1, U_H]
+        return cp[j, C_XF], 0.0, cp[j, C_Z] - su[j, SU_H]
+    return cp[j, C_XR], 0.0, cp[j, C_Z] - su[j + 1, SU_H]
 
 
 @njit(cache=True, error_model="numpy")
 def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fxp, fyp, kin, fzq, fz):
-    """Per wheel side: contact point (x, y), heading (hx, hy), slip velocities (uw, vw), strut extension
-    and normal load. kin[a, s] = [px, py, hx, hy, uw, vw]."""
+    """Per wheel side: contact point (x, y), heading (hx, hy), slip velocities (uw, vw), and the normal load:
+    the strut's share plus the axle's link load transfer (F_lat h_rc / T, from the previous substep's
+    lateral tyre forces across the unit's heading). kin[a, s] = [px, py, hx, hy, uw, vw]; fzq may be
+    negative (a lifting wheel), fz is clipped at 0."""
     for a in range(A):
         i = axle_unit[a]
         R = Rm[i]
         u, v, w = w6[i, 0], w6[i, 1], w6[i, 2]
         p, q, r = w6[i, 3], w6[i, 4], w6[i, 5]
         rw = ax[a, A_R]
+        ezx, ezy, ezz = R[0, 2], R[1, 2], R[2, 2]
+        dzx, dzy, dzz = _mv(R, q, -p, 0.0)  # rate of the strut axis
+        # the unit's lateral direction in the ground plane
+        ux, uy = R[0, 0], R[1, 0]
+        un_ = math.sqrt(ux * ux + uy * uy)
+        lx, ly = -uy / un_, ux / un_
+        flat = 0.0
         for s in range(2):
             sx = ax[a, A_X]
             sy = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
@@ -147,12 +164,8 @@ def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fxp, fyp, kin, fzq,
             ax_ += xyz[i, 0]
             ay_ += xyz[i, 1]
             az_ += xyz[i, 2]
-            ezx, ezy, ezz = R[0, 2], R[1, 2], R[2, 2]
-            # attachment velocity (world) and the rate of the strut axis
             c0, c1, c2 = _cross(p, q, r, sx, sy, sz)
-            vax, vay, vaz = _mv(R, u + c0, v + c1, w + c2)
-            dzx, dzy, dzz = _mv(R, q, -p, 0.0)
-            # wheel heading in the ground plane
+            vax, vay, vaz = _mv(R, u + c0, v + c1, w + c2)  # attachment velocity (world)
             cd = math.cos(dw[a, s])
             sd = math.sin(dw[a, s])
             hx = R[0, 0] * cd + R[0, 1] * sd
@@ -160,14 +173,18 @@ def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fxp, fyp, kin, fzq,
             hn = math.sqrt(hx * hx + hy * hy)
             hx /= hn
             hy /= hn
+            ghx = fxp[a, s] * hx - fyp[a, s] * hy
+            ghy = fxp[a, s] * hy + fyp[a, s] * hx
+            flat += ghx * lx + ghy * ly
             if ezz < _MIN_EZZ:
                 d = 0.0
                 dd = 0.0
-                fs = -1.0
+                f = -1.0
             else:
                 d = (az_ - rw) / ezz
                 dd = (vaz - d * dzz) / ezz
                 fs = sw[a, s, SW_F0] - sw[a, s, SW_K] * d - sw[a, s, SW_B] * dd
+                f = (fs - ghx * ezx - ghy * ezy) / ezz
             cx = ax_ - d * ezx
             cy = ay_ - d * ezy
             wvx = vax - dd * ezx - d * dzx
@@ -178,15 +195,12 @@ def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fxp, fyp, kin, fzq,
             kin[a, s, 3] = hy
             kin[a, s, 4] = wvx * hx + wvy * hy
             kin[a, s, 5] = -wvx * hy + wvy * hx
-            if fs <= 0.0:
-                fzq[a, s] = fs
-                fz[a, s] = 0.0
-            else:
-                ghx = fxp[a, s] * hx - fyp[a, s] * hy
-                ghy = fxp[a, s] * hy + fyp[a, s] * hx
-                f = (fs - ghx * ezx - ghy * ezy) / ezz
-                fzq[a, s] = f
-                fz[a, s] = max(f, 0.0)
+            fzq[a, s] = f
+        dl = flat * ax[a, A_HRC] / (2.0 * ax[a, A_HT])  # towards the outer wheel
+        fzq[a, 0] -= dl
+        fzq[a, 1] += dl
+        for s in range(2):
+            fz[a, s] = max(fzq[a, s], 0.0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -201,13 +215,10 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
     for i in range(U):
         for k in range(6):
             f[i, k] = 0.0
-    # tyre forces at the contact points (lateral part at the roll-centre height)
+    # tyre forces at the contact points (the roll-centre links' share of the load transfer is in fz)
     for a in range(A):
         i = axle_unit[a]
         R = Rm[i]
-        hrc = ax[a, A_HRC]
-        cpsi = math.cos(euler[i, 2])
-        spsi = math.sin(euler[i, 2])
         for s in range(2):
             hx = kin[a, s, 2]
             hy = kin[a, s, 3]
@@ -217,14 +228,6 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
             Fb0, Fb1, Fb2 = _mtv(R, gx, gy, gz)
             r0, r1, r2 = _mtv(R, kin[a, s, 0] - xyz[i, 0], kin[a, s, 1] - xyz[i, 1], -xyz[i, 2])
             m0, m1, m2 = _cross(r0, r1, r2, Fb0, Fb1, Fb2)
-            if hrc != 0.0:
-                flat = -gx * spsi + gy * cpsi
-                l0, l1, l2 = _mtv(R, -spsi * flat, cpsi * flat, 0.0)
-                z0, z1, z2 = _mtv(R, 0.0, 0.0, hrc)
-                n0, n1, n2 = _cross(z0, z1, z2, l0, l1, l2)
-                m0 += n0
-                m1 += n1
-                m2 += n2
             f[i, 0] += Fb0
             f[i, 1] += Fb1
             f[i, 2] += Fb2
@@ -256,9 +259,15 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
     for j in range(C):
         kc = cp[j, C_KROLL]
         if kc > 0.0:
-            tq = kc * (euler[j + 1, 0] - euler[j, 0])
+            # the trailing unit's vertical axis seen in the leading unit's frame: its tilt about the leading
+            # x axis is the relative roll a fifth wheel resists (pitch and yaw are free)
+            Rl = Rm[j]
+            Rt = Rm[j + 1]
+            zy = Rl[0, 1] * Rt[0, 2] + Rl[1, 1] * Rt[1, 2] + Rl[2, 1] * Rt[2, 2]
+            zz = Rl[0, 2] * Rt[0, 2] + Rl[1, 2] * Rt[1, 2] + Rl[2, 2] * Rt[2, 2]
+            tq = kc * math.atan2(-zy, zz)
             f[j, 3] += tq
-            ex0, ex1, ex2 = Rm[j][0, 0], Rm[j][1, 0], Rm[j][2, 0]
+            ex0, ex1, ex2 = Rl[0, 0], Rl[1, 0], Rl[2, 0]
             t0, t1, t2 = _mtv(Rm[j + 1], ex0, ex1, ex2)
             f[j + 1, 3] -= tq * t0
             f[j + 1, 4] -= tq * t1
@@ -286,7 +295,7 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
             if k == i or k == i - 1:
                 lead = k == i
                 sg = -1.0 if lead else 1.0
-                s0, s1, s2 = _joint_point(cp, un, k, lead)
+                s0, s1, s2 = _joint_point(cp, sunit, k, lead)
                 for d in range(3):
                     fb0 = sg * R[d, 0]
                     fb1 = sg * R[d, 1]
@@ -308,7 +317,7 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
             i = j + 1 if side == 0 else j
             sgn = 1.0 if side == 0 else -1.0
             R = Rm[i]
-            s0, s1, s2 = _joint_point(cp, un, j, side == 1)
+            s0, s1, s2 = _joint_point(cp, sunit, j, side == 1)
             u, v, w = w6[i, 0], w6[i, 1], w6[i, 2]
             p, q, r = w6[i, 3], w6[i, 4], w6[i, 5]
             # velocity-product terms omega x v + omega x (omega x s)
@@ -328,6 +337,12 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
                         S[3 * j, 3 * k + d] += sgn * w0
                         S[3 * j + 1, 3 * k + d] += sgn * w1
                         S[3 * j + 2, 3 * k + d] += sgn * w2
+    for j in range(C):
+        if cp[j, C_SVERT] == 0.0:  # a drawbar: no vertical force (its pitch hinge), lambda_z = 0
+            for c_ in range(n3):
+                S[3 * j + 2, c_] = 0.0
+            S[3 * j + 2, 3 * j + 2] = 1.0
+            b[3 * j + 2] = 0.0
     _solve_inplace(S, b, n3)
     for k in range(C):
         for d in range(3):
@@ -342,20 +357,21 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
 
 
 @njit(cache=True, error_model="numpy")
-def _project(xyz, w6, Rm, cp, un, C):
+def _project(xyz, w6, Rm, cp, sunit, C):
     """Move the trailing units back onto their joints (position and CG velocity), front to back; returns
     the largest position gap removed."""
     gap = 0.0
     for j in range(C):
         L = j
         T = j + 1
-        a0, a1, a2 = _joint_point(cp, un, j, True)
-        b0, b1, b2 = _joint_point(cp, un, j, False)
+        a0, a1, a2 = _joint_point(cp, sunit, j, True)
+        b0, b1, b2 = _joint_point(cp, sunit, j, False)
         pl0, pl1, pl2 = _mv(Rm[L], a0, a1, a2)
         pt0, pt1, pt2 = _mv(Rm[T], b0, b1, b2)
+        vert = cp[j, C_SVERT] != 0.0  # a drawbar eye may ride up and down against the hitch (pitch hinge)
         d0 = xyz[L, 0] + pl0 - xyz[T, 0] - pt0
         d1 = xyz[L, 1] + pl1 - xyz[T, 1] - pt1
-        d2 = xyz[L, 2] + pl2 - xyz[T, 2] - pt2
+        d2 = xyz[L, 2] + pl2 - xyz[T, 2] - pt2 if vert else 0.0
         gap = max(gap, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2))
         xyz[T, 0] += d0
         xyz[T, 1] += d1
@@ -364,7 +380,7 @@ def _project(xyz, w6, Rm, cp, un, C):
         vl0, vl1, vl2 = _mv(Rm[L], w6[L, 0] + c0, w6[L, 1] + c1, w6[L, 2] + c2)
         c0, c1, c2 = _cross(w6[T, 3], w6[T, 4], w6[T, 5], b0, b1, b2)
         vt0, vt1, vt2 = _mv(Rm[T], w6[T, 0] + c0, w6[T, 1] + c1, w6[T, 2] + c2)
-        q0, q1, q2 = _mtv(Rm[T], vl0 - vt0, vl1 - vt1, vl2 - vt2)
+        q0, q1, q2 = _mtv(Rm[T], vl0 - vt0, vl1 - vt1, (vl2 - vt2) if vert else 0.0)
         w6[T, 0] += q0
         w6[T, 1] += q1
         w6[T, 2] += q2
@@ -460,7 +476,7 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                 euler[n, i, 1] += h * (q * cf - r * sf)
                 euler[n, i, 2] += h * qr / ct
                 _rotation(euler[n, i, 0], euler[n, i, 1], euler[n, i, 2], Rm[i])
-            gap = max(gap, _project(xyz[n], w6[n], Rm, cp, un, C))
+            gap = max(gap, _project(xyz[n], w6[n], Rm, cp, sunit[n], C))
         drift[n] = gap
         for a in range(A):
             for s in range(2):
@@ -525,7 +541,7 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
     """Continuous-time right-hand side for one environment (reference integration with scipy).
 
     x = [xyz (U*3), euler (U*3), w6 (U*6), omega (A*2)], steering held at ``steer_axle``. The normal loads
-    use the tyre forces of the same instant (two fixed-point passes) where the stepping kernel takes them
+    use the tyre forces of the same instant (three fixed-point passes) where the stepping kernel takes them
     from the previous substep; the joints are enforced at acceleration level only (no projection)."""
     U = un.shape[0]
     A = ax.shape[0]
