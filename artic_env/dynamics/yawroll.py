@@ -68,6 +68,7 @@ from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_
 # (omega R - u)/max(|u|, v_low), slip angle, quasi-static and used normal load
 T_FX, T_FY, T_SLIP, T_ALPHA, T_FZQS, T_FZ = range(6)
 NT = 6
+_FMAX = float(np.finfo(np.float64).max)
 
 
 @njit(cache=True, error_model="numpy")
@@ -619,22 +620,31 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
 
 
 @njit(cache=True, error_model="numpy")
+def _all_finite(a, limit=_FMAX):
+    """True if every entry of ``a`` is finite and |entry| <= limit (a scalar loop: no temporary arrays)."""
+    for x in a.flat:
+        if not abs(x) <= limit:  # false for NaN, and for infinities as limit is finite
+            return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
 def first_non_finite(pos, yaw, roll, vel, omega, fz, tyre, hitch):
     """(env, quantity code) of the first non-finite entry, or (-1, -1). A diverged integration (speeds
     beyond 1000 m/s or rad/s, wheel speeds beyond 10^4 rad/s) counts as non-finite too: it is on its
     way to overflow."""
     N = pos.shape[0]
     for n in range(N):
-        if not np.isfinite(pos[n]).all():
+        if not _all_finite(pos[n]):
             return n, 0
-        if not (np.isfinite(yaw[n]).all() and np.isfinite(roll[n]).all()):
+        if not (_all_finite(yaw[n]) and _all_finite(roll[n])):
             return n, 1
-        if not np.isfinite(vel[n]).all() or np.abs(vel[n]).max() > 1e3:
+        if not _all_finite(vel[n], 1e3):
             return n, 2
-        if not np.isfinite(omega[n]).all() or np.abs(omega[n]).max() > 1e4:
+        if not _all_finite(omega[n], 1e4):
             return n, 3
-        if not (np.isfinite(fz[n]).all() and np.isfinite(tyre[n]).all()):
+        if not (_all_finite(fz[n]) and _all_finite(tyre[n])):
             return n, 4
-        if not np.isfinite(hitch[n]).all():
+        if not _all_finite(hitch[n]):
             return n, 5
     return -1, -1
