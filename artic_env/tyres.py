@@ -57,6 +57,14 @@ def tyre_force(model, sx, sy, fz, mu, cs, ca):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def linear_limit(model, mu, fz):
+    """The force magnitude up to which :func:`tyre_force` is exactly linear in the slips
+    (F_x = c_s F_z sigma_x, F_y = -c_a F_z sigma_y): mu F_z / 2 for the brush model (adhesion fraction
+    lambda >= 1), mu F_z for the linear model."""
+    return 0.5 * mu * fz if model == BRUSH else mu * fz
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def wheel_slips(uw, vw, omega, radius, v_low):
     """Theoretical slips (sigma_x, sigma_y) with the low-speed regularised denominator."""
     wr = omega * radius

@@ -319,3 +319,40 @@ def test_overbraked_wheel_locks_as_fast_as_its_inertia_allows():
             break
     # I omega / (T_b - mu F_z R) = 24 * 38 / (30000 - 22500) ~ 0.12 s
     assert (s.omega[0, 1] == 0).all() and 0.05 <= s.t[0] <= 0.25
+
+
+@pytest.mark.parametrize("model", [0, 1])  # brush, linear
+def test_closed_form_wheel_update_solves_the_backward_euler_equation(model):
+    """The closed-form wheel update (tyre in its linear range) is the root of the full residual and
+    agrees with the iterative solver where that converged; outside its range it defers to the iterative
+    solver."""
+    rng = np.random.default_rng(3)
+    R, Iw, h, cs, ca, vlow = 0.52, 24.0, 0.005, 8.0, 6.0, 0.5
+    used = 0
+    for _ in range(3000):
+        u = rng.choice([rng.uniform(-30, 30), rng.uniform(-0.6, 0.6)])
+        om = u / R * (1 + rng.normal(0, 0.02)) + rng.normal(0, 0.05)
+        v = rng.normal(0, 0.03) * max(abs(u), vlow)
+        fz = rng.uniform(0.0, 60000.0) if rng.random() > 0.02 else 0.0
+        mu = rng.uniform(0.2, 1.0)
+        tdrive = rng.choice([0.0, rng.uniform(-3000, 6000)])
+        tb = rng.choice([0.0, rng.uniform(0, 20000)])
+        fx0, fy0 = yawroll._wheel_eval(om, u, v, R, fz, mu, cs, ca, vlow, model)
+        x, fx, fy = yawroll._wheel_implicit(om, tdrive, tb, fx0, fy0, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
+        xb, fxb, fyb = yawroll._wheel_bracketed(om, tdrive, tb, fx0, fy0, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
+        assert (x, fx, fy) == yawroll._wheel_update(om, tdrive, tb, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
+        tq = tdrive - tb if om > 0 else tdrive + tb
+        ok = yawroll._wheel_linear(om, tq, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)[0]
+        if ok:
+            used += 1
+            assert (fx, fy) == yawroll._wheel_eval(x, u, v, R, fz, mu, cs, ca, vlow, model)
+            residual = Iw * (x - om) - h * (tq - R * fx)
+            assert abs(residual) < 1e-9 * h * (abs(tq) + R * abs(fx) + 1.0) + 1e-12 * Iw * abs(om)
+            # the iterative solver stops at its tolerance or after 6 steps: the closed form is never worse
+            residual_b = Iw * (xb - om) - h * (tq - R * fxb)
+            assert abs(residual) <= abs(residual_b) + 1e-12 * Iw * abs(om)
+            if abs(residual_b) < 1e-6 * h * (abs(tq) + 1.0):
+                assert x == pytest.approx(xb, rel=1e-6, abs=1e-6)
+        else:
+            assert (x, fx, fy) == (xb, fxb, fyb)
+    assert 1000 < used < 2900  # both paths exercised

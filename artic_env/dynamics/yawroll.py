@@ -46,11 +46,12 @@ breaks the algebraic loop between loads and tyre forces.
 Integration
 -----------
 Fixed step with substeps. Each substep: steering moves towards its command within its rate limit;
-wheel speeds advance by backward Euler (the implicit equation solved per wheel by bracketed regula
-falsi, brake lock handled exactly); the
-body velocities advance by explicit Euler with the forces at the new wheel speeds, the poses by the
-new velocities (semi-implicit Euler), then the trailing units' velocities are projected back onto
-the coupling constraints; the loads relax towards their quasi-static values.
+wheel speeds advance by backward Euler (the implicit equation solved per wheel: in closed form while
+the tyre stays in its linear range, where the residual is linear or quadratic in the new wheel speed,
+otherwise by bracketed regula falsi; brake lock handled exactly); the body velocities advance by
+explicit Euler with the forces at the new wheel speeds, the poses by the new velocities (semi-implicit
+Euler), then the trailing units' velocities are projected back onto the coupling constraints; the
+loads relax towards their quasi-static values.
 """
 from __future__ import annotations
 
@@ -59,7 +60,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..tyres import tyre_force, wheel_slips
+from ..tyres import linear_limit, tyre_force, wheel_slips
 from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_SMAX, A_SRATE,
                      A_TBMAX, A_X, A_XS, C_KROLL, C_VERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE,
                      M_MAXDRIVE, M_MAXPOWER, M_TAUFZ, M_VLOW, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
@@ -368,13 +369,80 @@ def _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model):
 
 
 @njit(cache=True, error_model="numpy")
+def _wheel_linear(om, tq, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
+    """Closed-form backward-Euler wheel spin for a rolling wheel whose tyre stays in its linear range.
+
+    With F_x = c_s F_z sigma_x the residual g(om') = I_w (om' - om) - h (tq - R F_x(om')) is linear in om'
+    where the slip denominator is v_low (|om' R| < v_low) and, times |om'|, quadratic where it is |om' R|,
+    with a single root of the sign of om when the contact point moves that way (u_w om >= 0). The root is
+    taken in the denominator branch of om and accepted only if it lies in that branch, keeps the sign of om
+    and leaves the tyre in its linear range: it is then the root of the full residual. Returns
+    (ok, om', F_x, F_y); ok False means "use the bracketed solver"."""
+    if fz <= 0.0:  # unloaded: no tyre force, the explicit update is exact
+        x = om + h * tq / Iw
+        return x * om > 0.0, x, 0.0, 0.0
+    K = cs * fz
+    if abs(om * R) < vlow:
+        x = (Iw * om + h * tq + h * R * K * uw / vlow) / (Iw + h * R * R * K / vlow)
+        if abs(x * R) > vlow:
+            return False, om, 0.0, 0.0
+    else:  # I_w y^2 + bq y - cq = 0 for y = |om'|, with the contact speed us = sign(om) u_w >= 0
+        sg = 1.0 if om > 0.0 else -1.0
+        us = sg * uw
+        if us < 0.0:
+            return False, om, 0.0, 0.0
+        bq = h * K * R - Iw * sg * om - h * sg * tq
+        cq = h * K * us
+        sq = math.sqrt(bq * bq + 4.0 * Iw * cq)
+        y = (sq - bq) / (2.0 * Iw) if bq <= 0.0 else 2.0 * cq / (bq + sq)  # no cancellation either way
+        if y * R < vlow:
+            return False, om, 0.0, 0.0
+        x = sg * y
+    if x * om <= 0.0:  # the brake would reverse the wheel: the bracketed solver decides the lock
+        return False, om, 0.0, 0.0
+    sx, sy = wheel_slips(uw, vw, x, R, vlow)
+    fx = cs * fz * sx  # tyre_force in its linear range, term for term
+    fy = -ca * fz * sy
+    lim = linear_limit(model, mu, fz)
+    if fx * fx + fy * fy > lim * lim:
+        return False, om, 0.0, 0.0
+    return True, x, fx, fy
+
+
+@njit(cache=True, error_model="numpy")
 def _wheel_implicit(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
     """Backward-Euler wheel spin: I (om' - om) = h (T_drive - T_brake - R F_x(om')), with the brake as
-    Coulomb friction against the rotation. F_x rises monotonically with om', so the root lies between om
-    and the explicit (zero-tyre-stiffness) update; a Newton step with the linear-range tyre stiffness
-    finds it directly for a rolling wheel, regula falsi (Illinois) on the bracket otherwise.
-    A wheel whose update would reverse its rotation under the brake locks at 0. Returns om' and the
-    tyre forces there."""
+    Coulomb friction against the rotation; (fx0, fy0) are the tyre forces at om. A rolling wheel whose
+    tyre stays linear is solved in closed form (:func:`_wheel_linear`), any other by
+    :func:`_wheel_bracketed`. Returns om' and the tyre forces there."""
+    if abs(om) > 1e-9:
+        ok, x, fx, fy = _wheel_linear(om, tdrive - tb if om > 0.0 else tdrive + tb, uw, vw, R, Iw, h, fz, mu,
+                                      cs, ca, vlow, model)
+        if ok:
+            return x, fx, fy
+    return _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model)
+
+
+@njit(cache=True, error_model="numpy")
+def _wheel_update(om, tdrive, tb, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
+    """:func:`_wheel_implicit` that evaluates the tyre forces at om only when the closed form does not
+    apply (locked, saturated or reversing wheels)."""
+    if abs(om) > 1e-9:
+        ok, x, fx, fy = _wheel_linear(om, tdrive - tb if om > 0.0 else tdrive + tb, uw, vw, R, Iw, h, fz, mu,
+                                      cs, ca, vlow, model)
+        if ok:
+            return x, fx, fy
+    fx0, fy0 = _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model)
+    return _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model)
+
+
+@njit(cache=True, error_model="numpy")
+def _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
+    """The backward-Euler wheel equation of :func:`_wheel_implicit` solved iteratively, for any wheel.
+    F_x rises monotonically with om', so the root lies between om and the explicit (zero-tyre-stiffness)
+    update; a Newton step with the linear-range tyre stiffness finds it directly for a rolling wheel,
+    regula falsi (Illinois) on the bracket otherwise. A wheel whose update would reverse its rotation
+    under the brake locks at 0. Returns om' and the tyre forces there."""
     if om > 1e-9:
         tq = tdrive - tb
     elif om < -1e-9:
@@ -500,18 +568,16 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
             _wheel_steer(steer[n], ax, A, dw, cw, sw)
             _contact_velocities(vel[n], ax, axle_unit, A, cw, sw, uw, vw)
             # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
-            _tyres(model, uw, vw, omega[n], fz[n], mu[n], ax, A, vlow, fx, fy)
             for a in range(A):
                 R = ax[a, A_R]
                 Iw = ax[a, A_IW]
                 for s in range(2):
+                    om = omega[n, a, s]
                     tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
-                    om_new, fxn, fyn = _wheel_implicit(
-                        omega[n, a, s], _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[n, a, s]), tb, fx[a, s], fy[a, s], uw[a, s], vw[a, s], R, Iw, h,
-                        fz[n, a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA], vlow, model)
-                    omega[n, a, s] = om_new
-                    fx[a, s] = fxn
-                    fy[a, s] = fyn
+                    tdw = _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], om)
+                    omega[n, a, s], fx[a, s], fy[a, s] = _wheel_update(
+                        om, tdw, tb, uw[a, s], vw[a, s], R, Iw, h, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
+                        ax[a, A_CA], vlow, model)
             _accelerations(vel[n], yaw[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
                            acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b)
             for i in range(U):
