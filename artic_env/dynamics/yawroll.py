@@ -182,17 +182,54 @@ def _solve_inplace(S, b, n):
 
 
 @njit(cache=True, error_model="numpy")
-def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle_unit, U, A, C,
-                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b):
-    """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
-
-    Also returns per-unit sums of tyre F_x (unit frame) and per-axle sums of tyre F_y (unit frame),
-    which the load-transfer model uses."""
+def _gravity(misc, out):
+    """Gravity in the unit frames on a road of grade and camber: out = (g_x, g_y, g_z)."""
     gr = misc[M_GRADE]
     cb = misc[M_CAMBER]
-    gx = -G * math.sin(gr)
-    gy = -G * math.sin(cb)
-    gz = G * math.cos(gr) * math.cos(cb)
+    out[0] = -G * math.sin(gr)
+    out[1] = -G * math.sin(cb)
+    out[2] = G * math.cos(gr) * math.cos(cb)
+
+
+@njit(cache=True, error_model="numpy")
+def _articulation_trig(yaw, C, cG, sG):
+    """cos and sin of every articulation angle Gamma_j = psi_j - psi_{j+1}."""
+    for j in range(C):
+        Gm = yaw[j] - yaw[j + 1]
+        cG[j] = math.cos(Gm)
+        sG[j] = math.sin(Gm)
+
+
+@njit(cache=True, error_model="numpy")
+def _coupling_modes(un, cp, uminv, C, emode, tmp4, tmp4b):
+    """Minv_i B_i(k, d) split by its dependence on the articulation: the leading unit's generalised
+    force is linear in (cos Gamma_k, sin Gamma_k), so emode[k, d, 0] and emode[k, d, 1] are its parts
+    at (1, 0) and (0, 1); emode[k, d, 2] is the trailing unit's, which does not depend on Gamma_k.
+    Constant for a parameter set; the kernel computes them once per environment and step."""
+    for k in range(C):
+        for d in range(2):
+            for m in range(3):
+                if m < 2:
+                    _gen_force(k, k, d, 1.0 - m, float(m), un, cp, tmp4b)
+                    _matvec4(uminv[k], tmp4b, tmp4)
+                else:
+                    _gen_force(k + 1, k, d, 1.0, 0.0, un, cp, tmp4b)
+                    _matvec4(uminv[k + 1], tmp4b, tmp4)
+                for q in range(4):
+                    emode[k, d, m, q] = tmp4[q]
+
+
+@njit(cache=True, error_model="numpy")
+def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
+                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4):
+    """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
+
+    ``grav`` is from :func:`_gravity`, (cG, sG) from :func:`_articulation_trig` and ``emode`` from
+    :func:`_coupling_modes`. Also returns per-unit sums of tyre F_x (unit frame) and per-axle sums of
+    tyre F_y (unit frame), which the load-transfer model uses."""
+    gx = grav[0]
+    gy = grav[1]
+    gz = grav[2]
     for i in range(U):
         for q in range(4):
             f[i, q] = 0.0
@@ -235,24 +272,17 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
         for q in range(4):
             a0[i, q] = tmp4[q]
     if C > 0:
-        # e[i, k, d] = Minv_i B_i(k, d) for the couplings touching unit i
-        for i in range(U):
-            for k in range(C):
-                if k == i or k == i - 1:
-                    Gm = yaw[k] - yaw[k + 1]
-                    cG = math.cos(Gm)
-                    sG = math.sin(Gm)
-                    for d in range(2):
-                        _gen_force(i, k, d, cG, sG, un, cp, tmp4b)
-                        _matvec4(uminv[i], tmp4b, tmp4)
-                        for q in range(4):
-                            e[i, k, d, q] = tmp4[q]
+        # e[i, k, d] = Minv_i B_i(k, d) for the two units of coupling k
+        for k in range(C):
+            for d in range(2):
+                for q in range(4):
+                    e[k, k, d, q] = cG[k] * emode[k, d, 0, q] + sG[k] * emode[k, d, 1, q]
+                    e[k + 1, k, d, q] = emode[k, d, 2, q]
         for j in range(C):
             fi = j
             ri = j + 1
-            Gm = yaw[fi] - yaw[ri]
-            cG = math.cos(Gm)
-            sG = math.sin(Gm)
+            cj = cG[j]
+            sj = sG[j]
             xf = cp[j, C_XF]
             xr = cp[j, C_XR]
             # velocity-product terms of the differentiated constraint
@@ -265,14 +295,14 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
             # gamma = r_r J w_r - R (r_f J w_f), J w = (-w1, w0)
             jf0 = -rf * wf1
             jf1 = rf * wf0
-            g0 = -rr * wr1 - (cG * jf0 - sG * jf1)
-            g1 = rr * wr0 - (sG * jf0 + cG * jf1)
+            g0 = -rr * wr1 - (cj * jf0 - sj * jf1)
+            g1 = rr * wr0 - (sj * jf0 + cj * jf1)
             pf0 = a0[fi, 0]
             pf1 = a0[fi, 1] + xf * a0[fi, 2]
             pr0 = a0[ri, 0]
             pr1 = a0[ri, 1] + xr * a0[ri, 2]
-            b[2 * j] = g0 - ((cG * pf0 - sG * pf1) - pr0)
-            b[2 * j + 1] = g1 - ((sG * pf0 + cG * pf1) - pr1)
+            b[2 * j] = g0 - ((cj * pf0 - sj * pf1) - pr0)
+            b[2 * j + 1] = g1 - ((sj * pf0 + cj * pf1) - pr1)
             for k in range(C):
                 for d in range(2):
                     col = 2 * k + d
@@ -286,8 +316,8 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
                     if k == ri or k == ri - 1:
                         er0 = e[ri, k, d, 0]
                         er1 = e[ri, k, d, 1] + xr * e[ri, k, d, 2]
-                    S[2 * j, col] = (cG * ef0 - sG * ef1) - er0
-                    S[2 * j + 1, col] = (sG * ef0 + cG * ef1) - er1
+                    S[2 * j, col] = (cj * ef0 - sj * ef1) - er0
+                    S[2 * j + 1, col] = (sj * ef0 + cj * ef1) - er1
         _solve_inplace(S, b, 2 * C)
         for k in range(C):
             lam[k, 0] = b[2 * k]
@@ -304,12 +334,12 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
 
 
 @njit(cache=True, error_model="numpy")
-def _project(vel, yaw, cp, C):
-    """Trailing units' (u, v) from the coupling velocity constraints, front to back."""
+def _project(vel, cG, sG, cp, C):
+    """Trailing units' (u, v) from the coupling velocity constraints, front to back (cos and sin of
+    the articulation angles in cG, sG)."""
     for j in range(C):
-        Gm = yaw[j] - yaw[j + 1]
-        c = math.cos(Gm)
-        s = math.sin(Gm)
+        c = cG[j]
+        s = sG[j]
         w0 = vel[j, 0]
         w1 = vel[j, 1] + vel[j, 2] * cp[j, C_XF]
         vel[j + 1, 0] = c * w0 - s * w1
@@ -320,9 +350,18 @@ def _project(vel, yaw, cp, C):
 def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, axle_unit, fcv, U, A, C,
                     qs, vrear):
     """Quasi-static normal loads per wheel (may be negative: lift-off)."""
-    gr = misc[M_GRADE]
-    cb = misc[M_CAMBER]
-    gz = G * math.cos(gr) * math.cos(cb)
+    grav = np.empty(3)
+    _gravity(misc, grav)
+    cG = np.empty(max(C, 1))
+    sG = np.empty(max(C, 1))
+    _articulation_trig(yaw, C, cG, sG)
+    _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, grav[2], cG, sG, qs,
+              vrear)
+
+
+@njit(cache=True, error_model="numpy")
+def _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, gz, cG, sG, qs, vrear):
+    """:func:`_fz_quasistatic` with g_z and the articulation trigonometry given (as in the kernel)."""
     for i in range(U):
         vrear[i] = 0.0
     for i in range(U - 1, -1, -1):
@@ -330,8 +369,7 @@ def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, 
         P = un[i, U_M] * gz + vrear[i]
         Q = -h * fxu_unit[i]
         if i < C:  # unit i leads coupling i: longitudinal force on i and the load from unit i+1
-            Gm = yaw[i] - yaw[i + 1]
-            fcx = -(math.cos(Gm) * lam[i, 0] + math.sin(Gm) * lam[i, 1])
+            fcx = -(cG[i] * lam[i, 0] + sG[i] * lam[i, 1])
             Q += -(h - cp[i, C_Z]) * fcx + cp[i, C_XF] * vrear[i]
         if i > 0:  # unit i trails coupling i - 1
             Q += -(h - cp[i - 1, C_Z]) * lam[i - 1, 0]
@@ -549,6 +587,10 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     qs = np.zeros((A, 2))
     fzu = np.zeros((A, 2))
     vrear = np.zeros(U)
+    grav = np.zeros(3)
+    cG = np.ones(max(C, 1))
+    sG = np.zeros(max(C, 1))
+    emode = np.zeros((max(C, 1), 2, 3, 4))
     for n in range(N):
         un = unit[n]
         ax = axle[n]
@@ -557,15 +599,23 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
         vlow = ms[M_VLOW]
         afz = 1.0 - math.exp(-h / ms[M_TAUFZ])
         td = min(max(drive[n], -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
-        for _ in range(nsub):
-            # steering with rate limits
+        # what stays constant over the step, or changes only at the end of a substep
+        _gravity(ms, grav)
+        _coupling_modes(un, cp, uminv[n], C, emode, tmp4, tmp4b)
+        _articulation_trig(yaw[n], C, cG, sG)
+        for k in range(nsub):
+            # steering with rate limits; the wheel angles only when the steer moved
+            moved = k == 0
             for a in range(A):
                 smax = ax[a, A_SMAX]
                 if smax > 0.0:
                     cmd = min(max(steer_cmd[n, a], -smax), smax)
                     dmax = ax[a, A_SRATE] * h
-                    steer[n, a] += min(max(cmd - steer[n, a], -dmax), dmax)
-            _wheel_steer(steer[n], ax, A, dw, cw, sw)
+                    old = steer[n, a]
+                    steer[n, a] += min(max(cmd - old, -dmax), dmax)
+                    moved = moved or steer[n, a] != old
+            if moved:
+                _wheel_steer(steer[n], ax, A, dw, cw, sw)
             _contact_velocities(vel[n], ax, axle_unit, A, cw, sw, uw, vw)
             # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
             for a in range(A):
@@ -578,8 +628,8 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                     omega[n, a, s], fx[a, s], fy[a, s] = _wheel_update(
                         om, tdw, tb, uw[a, s], vw[a, s], R, Iw, h, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
                         ax[a, A_CA], vlow, model)
-            _accelerations(vel[n], yaw[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
-                           acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b)
+            _accelerations(vel[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], axle_unit, U, A, C, grav, cG, sG,
+                           emode, acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4)
             for i in range(U):
                 for q in range(4):
                     vel[n, i, q] += h * acc[i, q]
@@ -589,9 +639,10 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
             s0 = math.sin(yaw[n, 0])
             pos[n, 0] += h * (c0 * vel[n, 0, 0] - s0 * vel[n, 0, 1])
             pos[n, 1] += h * (s0 * vel[n, 0, 0] + c0 * vel[n, 0, 1])
-            _project(vel[n], yaw[n], cp, C)
-            _fz_quasistatic(yaw[n], roll[n], lam, fxu_unit, fyu_axle, un, ax, cp, usup[n], ms, axle_unit, fcv,
-                            U, A, C, qs, vrear)
+            _articulation_trig(yaw[n], C, cG, sG)
+            _project(vel[n], cG, sG, cp, C)
+            _fz_loads(roll[n], lam, fxu_unit, fyu_axle, un, ax, cp, usup[n], axle_unit, fcv, U, A, C, grav[2], cG,
+                      sG, qs, vrear)
             for a in range(A):
                 for s in range(2):
                     fzu[a, s] = fz[n, a, s]
@@ -634,7 +685,14 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     for i in range(U):
         vel[i, 2] = x[o + 2 + i]
         vel[i, 3] = x[o + 2 + U + i]
-    _project(vel, yaw, cp, C)
+    grav = np.empty(3)
+    _gravity(ms, grav)
+    cG = np.ones(max(C, 1))
+    sG = np.zeros(max(C, 1))
+    _articulation_trig(yaw, C, cG, sG)
+    emode = np.zeros((max(C, 1), 2, 3, 4))
+    _coupling_modes(un, cp, uminv, C, emode, np.zeros(4), np.zeros(4))
+    _project(vel, cG, sG, cp, C)
     ow = o + 2 + 2 * U
     omega = x[ow:ow + 2 * A].copy().reshape((A, 2))
     fz = x[ow + 2 * A:ow + 4 * A].copy().reshape((A, 2))
@@ -657,11 +715,11 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     e = np.zeros((U, max(C, 1), 2, 4))
     S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
     b = np.zeros(max(2 * C, 1))
-    _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, ms, axle_unit, U, A, C,
-                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, np.zeros(4), np.zeros(4))
+    _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
+                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, np.zeros(4))
     qs = np.zeros((A, 2))
-    _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, ms, axle_unit, fcv, U, A, C, qs,
-                    np.zeros(U))
+    _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, grav[2], cG, sG, qs,
+              np.zeros(U))
     c0 = math.cos(yaw[0])
     s0 = math.sin(yaw[0])
     out[0] = c0 * vel[0, 0] - s0 * vel[0, 1]
