@@ -356,3 +356,16 @@ def test_closed_form_wheel_update_solves_the_backward_euler_equation(model):
         else:
             assert (x, fx, fy) == (xb, fxb, fyb)
     assert 1000 < used < 2900  # both paths exercised
+
+
+def test_wheel_steer_cosines_match_the_angles():
+    """The kernel's algebraic cos/sin of the Ackermann wheel angles equal those of the angles themselves."""
+    ax = build_params(load_vehicle("tractor-semitrailer")).axle[0]
+    A = ax.shape[0]
+    for d in np.radians([-30.0, -4.0, -1e-8, 0.0, 1e-8, 0.3, 4.0, 30.0]):
+        dw, cw, sw = np.zeros((A, 2)), np.ones((A, 2)), np.zeros((A, 2))
+        yawroll._wheel_steer(np.full(A, d), ax, A, dw, cw, sw)
+        np.testing.assert_allclose(cw, np.cos(dw), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(sw, np.sin(dw), rtol=0, atol=1e-15)
+        if d != 0.0:
+            assert (dw[0] != d).all() or abs(d) < 1e-6  # the steer axle is Ackermann

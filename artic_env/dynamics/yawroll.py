@@ -75,7 +75,7 @@ _FMAX = float(np.finfo(np.float64).max)
 @njit(cache=True, error_model="numpy")
 def _wheel_steer(steer, ax, A, dw, cw, sw):
     """Per-wheel steer angles (Ackermann where configured) from the mean steer of each axle, with their
-    cosines and sines (computed once per substep; unsteered wheels skip the trigonometry)."""
+    cosines and sines (from :func:`_wheel_steer_cs`)."""
     for a in range(A):
         d = steer[a]
         L = ax[a, A_ACKL]
@@ -87,13 +87,37 @@ def _wheel_steer(steer, ax, A, dw, cw, sw):
         else:
             dw[a, 0] = d
             dw[a, 1] = d
-        for s in range(2):
-            if dw[a, s] == 0.0:
+    _wheel_steer_cs(steer, ax, A, cw, sw)
+
+
+@njit(cache=True, error_model="numpy")
+def _wheel_steer_cs(steer, ax, A, cw, sw):
+    """Cosines and sines of the per-wheel steer angles of :func:`_wheel_steer`, without the angles (all
+    the kernel needs). The Ackermann angles atan2(L t, L -+ h t), t = tan of the axle's mean steer, have
+    cos = (L -+ h t) / r and sin = L t / r with r the hypotenuse: no inverse trigonometry; unsteered
+    wheels skip the trigonometry."""
+    for a in range(A):
+        d = steer[a]
+        L = ax[a, A_ACKL]
+        if d == 0.0:
+            for s in range(2):
                 cw[a, s] = 1.0
                 sw[a, s] = 0.0
-            else:
-                cw[a, s] = math.cos(dw[a, s])
-                sw[a, s] = math.sin(dw[a, s])
+        elif L > 0.0 and abs(d) > 1e-9:
+            t = math.tan(d)
+            ht = ax[a, A_HT]
+            lt = L * t
+            for s in range(2):
+                xs = L - ht * t if s == 0 else L + ht * t
+                r = math.sqrt(lt * lt + xs * xs)
+                cw[a, s] = xs / r
+                sw[a, s] = lt / r
+        else:
+            c = math.cos(d)
+            sn = math.sin(d)
+            for s in range(2):
+                cw[a, s] = c
+                sw[a, s] = sn
 
 
 @njit(cache=True, error_model="numpy")
@@ -566,7 +590,6 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     A = axle.shape[1]
     C = coup.shape[1]
     h = dt / nsub
-    dw = np.zeros((A, 2))
     cw = np.ones((A, 2))
     sw = np.zeros((A, 2))
     uw = np.zeros((A, 2))
@@ -615,7 +638,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                     steer[n, a] += min(max(cmd - old, -dmax), dmax)
                     moved = moved or steer[n, a] != old
             if moved:
-                _wheel_steer(steer[n], ax, A, dw, cw, sw)
+                _wheel_steer_cs(steer[n], ax, A, cw, sw)
             _contact_velocities(vel[n], ax, axle_unit, A, cw, sw, uw, vw)
             # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
             for a in range(A):
