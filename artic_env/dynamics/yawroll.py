@@ -245,7 +245,7 @@ def _coupling_modes(un, cp, uminv, C, emode, tmp4, tmp4b):
 
 @njit(cache=True, error_model="numpy")
 def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
-                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4):
+                   acc, lam, fxu_unit, fyu_axle, a0, e, S, b):
     """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
 
     ``grav`` is from :func:`_gravity`, (cG, sG) from :func:`_articulation_trig` and ``emode`` from
@@ -254,26 +254,28 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
     gx = grav[0]
     gy = grav[1]
     gz = grav[2]
+    # generalised forces (F_x, F_y, N, M_roll) without the couplings, in local sums; a0 = Minv f
     for i in range(U):
-        for q in range(4):
-            f[i, q] = 0.0
-        fxu_unit[i] = 0.0
-    for a in range(A):
-        i = axle_unit[a]
-        x = ax[a, A_X]
-        fyu_axle[a] = 0.0
-        for s in range(2):
-            y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
-            c = cw[a, s]
-            sn = sw[a, s]
-            fxu = fx[a, s] * c - fy[a, s] * sn
-            fyu = fx[a, s] * sn + fy[a, s] * c
-            f[i, 0] += fxu
-            f[i, 1] += fyu
-            f[i, 2] += x * fyu - y * fxu
-            fxu_unit[i] += fxu
-            fyu_axle[a] += fyu
-    for i in range(U):
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        for a in range(A):
+            if axle_unit[a] != i:
+                continue
+            x = ax[a, A_X]
+            fya = 0.0
+            for s in range(2):
+                y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
+                c = cw[a, s]
+                sn = sw[a, s]
+                fxu = fx[a, s] * c - fy[a, s] * sn
+                fyu = fx[a, s] * sn + fy[a, s] * c
+                f0 += fxu
+                f1 += fyu
+                f2 += x * fyu - y * fxu
+                fya += fyu
+            fyu_axle[a] = fya
+        fxu_unit[i] = f0
         m = un[i, U_M]
         msh = un[i, U_MS] * un[i, U_HS]
         u = vel[i, 0]
@@ -281,20 +283,17 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
         r = vel[i, 2]
         p = vel[i, 3]
         ph = roll[i]
-        f[i, 0] += m * v * r + m * gx
-        f[i, 1] += -m * u * r + m * gy
-        f[i, 3] += msh * u * r + msh * (gz * math.sin(ph) - gy * math.cos(ph)) - un[i, U_KROLL] * ph \
+        f0 += m * v * r + m * gx
+        f1 += -m * u * r + m * gy
+        f3 = msh * u * r + msh * (gz * math.sin(ph) - gy * math.cos(ph)) - un[i, U_KROLL] * ph \
             - un[i, U_CROLL] * p
-    for j in range(C):
-        kc = cp[j, C_KROLL]
-        if kc > 0.0:
-            dm = kc * (roll[j + 1] - roll[j])
-            f[j, 3] += dm
-            f[j + 1, 3] -= dm
-    for i in range(U):
-        _matvec4(uminv[i], f[i], tmp4)
+        if i > 0 and cp[i - 1, C_KROLL] > 0.0:  # fifth-wheel roll stiffness to the unit in front
+            f3 -= cp[i - 1, C_KROLL] * (roll[i] - roll[i - 1])
+        if i < C and cp[i, C_KROLL] > 0.0:  # and to the unit behind
+            f3 += cp[i, C_KROLL] * (roll[i + 1] - roll[i])
+        M = uminv[i]
         for q in range(4):
-            a0[i, q] = tmp4[q]
+            a0[i, q] = M[q, 0] * f0 + M[q, 1] * f1 + M[q, 2] * f2 + M[q, 3] * f3
     if C > 0:
         # e[i, k, d] = Minv_i B_i(k, d) for the two units of coupling k
         for k in range(C):
@@ -349,12 +348,11 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
     for i in range(U):
         for q in range(4):
             acc[i, q] = a0[i, q]
-        for k in range(C):
-            if k == i or k == i - 1:
-                for d in range(2):
-                    l = b[2 * k + d]
-                    for q in range(4):
-                        acc[i, q] += l * e[i, k, d, q]
+        for k in range(max(i - 1, 0), min(i + 1, C)):  # the couplings of unit i (C = 0: none)
+            for d in range(2):
+                l = b[2 * k + d]
+                for q in range(4):
+                    acc[i, q] += l * e[i, k, d, q]
 
 
 @njit(cache=True, error_model="numpy")
@@ -600,7 +598,6 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     lam = np.zeros((max(C, 1), 2))
     fxu_unit = np.zeros(U)
     fyu_axle = np.zeros(A)
-    f = np.zeros((U, 4))
     a0 = np.zeros((U, 4))
     e = np.zeros((U, max(C, 1), 2, 4))
     S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
@@ -652,7 +649,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                         om, tdw, tb, uw[a, s], vw[a, s], R, Iw, h, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
                         ax[a, A_CA], vlow, model)
             _accelerations(vel[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], axle_unit, U, A, C, grav, cG, sG,
-                           emode, acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4)
+                           emode, acc, lam, fxu_unit, fyu_axle, a0, e, S, b)
             for i in range(U):
                 for q in range(4):
                     vel[n, i, q] += h * acc[i, q]
@@ -733,13 +730,12 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     lam = np.zeros((max(C, 1), 2))
     fxu_unit = np.zeros(U)
     fyu_axle = np.zeros(A)
-    f = np.zeros((U, 4))
     a0 = np.zeros((U, 4))
     e = np.zeros((U, max(C, 1), 2, 4))
     S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
     b = np.zeros(max(2 * C, 1))
     _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
-                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, np.zeros(4))
+                   acc, lam, fxu_unit, fyu_axle, a0, e, S, b)
     qs = np.zeros((A, 2))
     _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, grav[2], cG, sG, qs,
               np.zeros(U))
