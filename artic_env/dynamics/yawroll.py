@@ -46,11 +46,12 @@ breaks the algebraic loop between loads and tyre forces.
 Integration
 -----------
 Fixed step with substeps. Each substep: steering moves towards its command within its rate limit;
-wheel speeds advance by backward Euler (the implicit equation solved per wheel by bracketed regula
-falsi, brake lock handled exactly); the
-body velocities advance by explicit Euler with the forces at the new wheel speeds, the poses by the
-new velocities (semi-implicit Euler), then the trailing units' velocities are projected back onto
-the coupling constraints; the loads relax towards their quasi-static values.
+wheel speeds advance by backward Euler (the implicit equation solved per wheel: in closed form while
+the tyre stays in its linear range, where the residual is linear or quadratic in the new wheel speed,
+otherwise by bracketed regula falsi; brake lock handled exactly); the body velocities advance by
+explicit Euler with the forces at the new wheel speeds, the poses by the new velocities (semi-implicit
+Euler), then the trailing units' velocities are projected back onto the coupling constraints; the
+loads relax towards their quasi-static values.
 """
 from __future__ import annotations
 
@@ -59,7 +60,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..tyres import tyre_force, wheel_slips
+from ..tyres import linear_limit, tyre_force, wheel_slips
 from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_SMAX, A_SRATE,
                      A_TBMAX, A_X, A_XS, C_KROLL, C_VERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE,
                      M_MAXDRIVE, M_MAXPOWER, M_TAUFZ, M_VLOW, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
@@ -68,12 +69,13 @@ from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_
 # (omega R - u)/max(|u|, v_low), slip angle, quasi-static and used normal load
 T_FX, T_FY, T_SLIP, T_ALPHA, T_FZQS, T_FZ = range(6)
 NT = 6
+_FMAX = float(np.finfo(np.float64).max)
 
 
 @njit(cache=True, error_model="numpy")
 def _wheel_steer(steer, ax, A, dw, cw, sw):
     """Per-wheel steer angles (Ackermann where configured) from the mean steer of each axle, with their
-    cosines and sines (computed once per substep; unsteered wheels skip the trigonometry)."""
+    cosines and sines (from :func:`_wheel_steer_cs`)."""
     for a in range(A):
         d = steer[a]
         L = ax[a, A_ACKL]
@@ -85,13 +87,37 @@ def _wheel_steer(steer, ax, A, dw, cw, sw):
         else:
             dw[a, 0] = d
             dw[a, 1] = d
-        for s in range(2):
-            if dw[a, s] == 0.0:
+    _wheel_steer_cs(steer, ax, A, cw, sw)
+
+
+@njit(cache=True, error_model="numpy")
+def _wheel_steer_cs(steer, ax, A, cw, sw):
+    """Cosines and sines of the per-wheel steer angles of :func:`_wheel_steer`, without the angles (all
+    the kernel needs). The Ackermann angles atan2(L t, L -+ h t), t = tan of the axle's mean steer, have
+    cos = (L -+ h t) / r and sin = L t / r with r the hypotenuse: no inverse trigonometry; unsteered
+    wheels skip the trigonometry."""
+    for a in range(A):
+        d = steer[a]
+        L = ax[a, A_ACKL]
+        if d == 0.0:
+            for s in range(2):
                 cw[a, s] = 1.0
                 sw[a, s] = 0.0
-            else:
-                cw[a, s] = math.cos(dw[a, s])
-                sw[a, s] = math.sin(dw[a, s])
+        elif L > 0.0 and abs(d) > 1e-9:
+            t = math.tan(d)
+            ht = ax[a, A_HT]
+            lt = L * t
+            for s in range(2):
+                xs = L - ht * t if s == 0 else L + ht * t
+                r = math.sqrt(lt * lt + xs * xs)
+                cw[a, s] = xs / r
+                sw[a, s] = lt / r
+        else:
+            c = math.cos(d)
+            sn = math.sin(d)
+            for s in range(2):
+                cw[a, s] = c
+                sw[a, s] = sn
 
 
 @njit(cache=True, error_model="numpy")
@@ -180,37 +206,76 @@ def _solve_inplace(S, b, n):
 
 
 @njit(cache=True, error_model="numpy")
-def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle_unit, U, A, C,
-                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b):
-    """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
-
-    Also returns per-unit sums of tyre F_x (unit frame) and per-axle sums of tyre F_y (unit frame),
-    which the load-transfer model uses."""
+def _gravity(misc, out):
+    """Gravity in the unit frames on a road of grade and camber: out = (g_x, g_y, g_z)."""
     gr = misc[M_GRADE]
     cb = misc[M_CAMBER]
-    gx = -G * math.sin(gr)
-    gy = -G * math.sin(cb)
-    gz = G * math.cos(gr) * math.cos(cb)
+    out[0] = -G * math.sin(gr)
+    out[1] = -G * math.sin(cb)
+    out[2] = G * math.cos(gr) * math.cos(cb)
+
+
+@njit(cache=True, error_model="numpy")
+def _articulation_trig(yaw, C, cG, sG):
+    """cos and sin of every articulation angle Gamma_j = psi_j - psi_{j+1}."""
+    for j in range(C):
+        Gm = yaw[j] - yaw[j + 1]
+        cG[j] = math.cos(Gm)
+        sG[j] = math.sin(Gm)
+
+
+@njit(cache=True, error_model="numpy")
+def _coupling_modes(un, cp, uminv, C, emode, tmp4, tmp4b):
+    """Minv_i B_i(k, d) split by its dependence on the articulation: the leading unit's generalised
+    force is linear in (cos Gamma_k, sin Gamma_k), so emode[k, d, 0] and emode[k, d, 1] are its parts
+    at (1, 0) and (0, 1); emode[k, d, 2] is the trailing unit's, which does not depend on Gamma_k.
+    Constant for a parameter set; the kernel computes them once per environment and step."""
+    for k in range(C):
+        for d in range(2):
+            for m in range(3):
+                if m < 2:
+                    _gen_force(k, k, d, 1.0 - m, float(m), un, cp, tmp4b)
+                    _matvec4(uminv[k], tmp4b, tmp4)
+                else:
+                    _gen_force(k + 1, k, d, 1.0, 0.0, un, cp, tmp4b)
+                    _matvec4(uminv[k + 1], tmp4b, tmp4)
+                for q in range(4):
+                    emode[k, d, m, q] = tmp4[q]
+
+
+@njit(cache=True, error_model="numpy")
+def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
+                   acc, lam, fxu_unit, fyu_axle, a0, e, S, b):
+    """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
+
+    ``grav`` is from :func:`_gravity`, (cG, sG) from :func:`_articulation_trig` and ``emode`` from
+    :func:`_coupling_modes`. Also returns per-unit sums of tyre F_x (unit frame) and per-axle sums of
+    tyre F_y (unit frame), which the load-transfer model uses."""
+    gx = grav[0]
+    gy = grav[1]
+    gz = grav[2]
+    # generalised forces (F_x, F_y, N, M_roll) without the couplings, in local sums; a0 = Minv f
     for i in range(U):
-        for q in range(4):
-            f[i, q] = 0.0
-        fxu_unit[i] = 0.0
-    for a in range(A):
-        i = axle_unit[a]
-        x = ax[a, A_X]
-        fyu_axle[a] = 0.0
-        for s in range(2):
-            y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
-            c = cw[a, s]
-            sn = sw[a, s]
-            fxu = fx[a, s] * c - fy[a, s] * sn
-            fyu = fx[a, s] * sn + fy[a, s] * c
-            f[i, 0] += fxu
-            f[i, 1] += fyu
-            f[i, 2] += x * fyu - y * fxu
-            fxu_unit[i] += fxu
-            fyu_axle[a] += fyu
-    for i in range(U):
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        for a in range(A):
+            if axle_unit[a] != i:
+                continue
+            x = ax[a, A_X]
+            fya = 0.0
+            for s in range(2):
+                y = ax[a, A_HT] if s == 0 else -ax[a, A_HT]
+                c = cw[a, s]
+                sn = sw[a, s]
+                fxu = fx[a, s] * c - fy[a, s] * sn
+                fyu = fx[a, s] * sn + fy[a, s] * c
+                f0 += fxu
+                f1 += fyu
+                f2 += x * fyu - y * fxu
+                fya += fyu
+            fyu_axle[a] = fya
+        fxu_unit[i] = f0
         m = un[i, U_M]
         msh = un[i, U_MS] * un[i, U_HS]
         u = vel[i, 0]
@@ -218,39 +283,29 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
         r = vel[i, 2]
         p = vel[i, 3]
         ph = roll[i]
-        f[i, 0] += m * v * r + m * gx
-        f[i, 1] += -m * u * r + m * gy
-        f[i, 3] += msh * u * r + msh * (gz * math.sin(ph) - gy * math.cos(ph)) - un[i, U_KROLL] * ph \
+        f0 += m * v * r + m * gx
+        f1 += -m * u * r + m * gy
+        f3 = msh * u * r + msh * (gz * math.sin(ph) - gy * math.cos(ph)) - un[i, U_KROLL] * ph \
             - un[i, U_CROLL] * p
-    for j in range(C):
-        kc = cp[j, C_KROLL]
-        if kc > 0.0:
-            dm = kc * (roll[j + 1] - roll[j])
-            f[j, 3] += dm
-            f[j + 1, 3] -= dm
-    for i in range(U):
-        _matvec4(uminv[i], f[i], tmp4)
+        if i > 0 and cp[i - 1, C_KROLL] > 0.0:  # fifth-wheel roll stiffness to the unit in front
+            f3 -= cp[i - 1, C_KROLL] * (roll[i] - roll[i - 1])
+        if i < C and cp[i, C_KROLL] > 0.0:  # and to the unit behind
+            f3 += cp[i, C_KROLL] * (roll[i + 1] - roll[i])
+        M = uminv[i]
         for q in range(4):
-            a0[i, q] = tmp4[q]
+            a0[i, q] = M[q, 0] * f0 + M[q, 1] * f1 + M[q, 2] * f2 + M[q, 3] * f3
     if C > 0:
-        # e[i, k, d] = Minv_i B_i(k, d) for the couplings touching unit i
-        for i in range(U):
-            for k in range(C):
-                if k == i or k == i - 1:
-                    Gm = yaw[k] - yaw[k + 1]
-                    cG = math.cos(Gm)
-                    sG = math.sin(Gm)
-                    for d in range(2):
-                        _gen_force(i, k, d, cG, sG, un, cp, tmp4b)
-                        _matvec4(uminv[i], tmp4b, tmp4)
-                        for q in range(4):
-                            e[i, k, d, q] = tmp4[q]
+        # e[i, k, d] = Minv_i B_i(k, d) for the two units of coupling k
+        for k in range(C):
+            for d in range(2):
+                for q in range(4):
+                    e[k, k, d, q] = cG[k] * emode[k, d, 0, q] + sG[k] * emode[k, d, 1, q]
+                    e[k + 1, k, d, q] = emode[k, d, 2, q]
         for j in range(C):
             fi = j
             ri = j + 1
-            Gm = yaw[fi] - yaw[ri]
-            cG = math.cos(Gm)
-            sG = math.sin(Gm)
+            cj = cG[j]
+            sj = sG[j]
             xf = cp[j, C_XF]
             xr = cp[j, C_XR]
             # velocity-product terms of the differentiated constraint
@@ -263,14 +318,14 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
             # gamma = r_r J w_r - R (r_f J w_f), J w = (-w1, w0)
             jf0 = -rf * wf1
             jf1 = rf * wf0
-            g0 = -rr * wr1 - (cG * jf0 - sG * jf1)
-            g1 = rr * wr0 - (sG * jf0 + cG * jf1)
+            g0 = -rr * wr1 - (cj * jf0 - sj * jf1)
+            g1 = rr * wr0 - (sj * jf0 + cj * jf1)
             pf0 = a0[fi, 0]
             pf1 = a0[fi, 1] + xf * a0[fi, 2]
             pr0 = a0[ri, 0]
             pr1 = a0[ri, 1] + xr * a0[ri, 2]
-            b[2 * j] = g0 - ((cG * pf0 - sG * pf1) - pr0)
-            b[2 * j + 1] = g1 - ((sG * pf0 + cG * pf1) - pr1)
+            b[2 * j] = g0 - ((cj * pf0 - sj * pf1) - pr0)
+            b[2 * j + 1] = g1 - ((sj * pf0 + cj * pf1) - pr1)
             for k in range(C):
                 for d in range(2):
                     col = 2 * k + d
@@ -284,8 +339,8 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
                     if k == ri or k == ri - 1:
                         er0 = e[ri, k, d, 0]
                         er1 = e[ri, k, d, 1] + xr * e[ri, k, d, 2]
-                    S[2 * j, col] = (cG * ef0 - sG * ef1) - er0
-                    S[2 * j + 1, col] = (sG * ef0 + cG * ef1) - er1
+                    S[2 * j, col] = (cj * ef0 - sj * ef1) - er0
+                    S[2 * j + 1, col] = (sj * ef0 + cj * ef1) - er1
         _solve_inplace(S, b, 2 * C)
         for k in range(C):
             lam[k, 0] = b[2 * k]
@@ -293,21 +348,20 @@ def _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, misc, axle
     for i in range(U):
         for q in range(4):
             acc[i, q] = a0[i, q]
-        for k in range(C):
-            if k == i or k == i - 1:
-                for d in range(2):
-                    l = b[2 * k + d]
-                    for q in range(4):
-                        acc[i, q] += l * e[i, k, d, q]
+        for k in range(max(i - 1, 0), min(i + 1, C)):  # the couplings of unit i (C = 0: none)
+            for d in range(2):
+                l = b[2 * k + d]
+                for q in range(4):
+                    acc[i, q] += l * e[i, k, d, q]
 
 
 @njit(cache=True, error_model="numpy")
-def _project(vel, yaw, cp, C):
-    """Trailing units' (u, v) from the coupling velocity constraints, front to back."""
+def _project(vel, cG, sG, cp, C):
+    """Trailing units' (u, v) from the coupling velocity constraints, front to back (cos and sin of
+    the articulation angles in cG, sG)."""
     for j in range(C):
-        Gm = yaw[j] - yaw[j + 1]
-        c = math.cos(Gm)
-        s = math.sin(Gm)
+        c = cG[j]
+        s = sG[j]
         w0 = vel[j, 0]
         w1 = vel[j, 1] + vel[j, 2] * cp[j, C_XF]
         vel[j + 1, 0] = c * w0 - s * w1
@@ -318,9 +372,18 @@ def _project(vel, yaw, cp, C):
 def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, axle_unit, fcv, U, A, C,
                     qs, vrear):
     """Quasi-static normal loads per wheel (may be negative: lift-off)."""
-    gr = misc[M_GRADE]
-    cb = misc[M_CAMBER]
-    gz = G * math.cos(gr) * math.cos(cb)
+    grav = np.empty(3)
+    _gravity(misc, grav)
+    cG = np.empty(max(C, 1))
+    sG = np.empty(max(C, 1))
+    _articulation_trig(yaw, C, cG, sG)
+    _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, grav[2], cG, sG, qs,
+              vrear)
+
+
+@njit(cache=True, error_model="numpy")
+def _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, gz, cG, sG, qs, vrear):
+    """:func:`_fz_quasistatic` with g_z and the articulation trigonometry given (as in the kernel)."""
     for i in range(U):
         vrear[i] = 0.0
     for i in range(U - 1, -1, -1):
@@ -328,8 +391,7 @@ def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, 
         P = un[i, U_M] * gz + vrear[i]
         Q = -h * fxu_unit[i]
         if i < C:  # unit i leads coupling i: longitudinal force on i and the load from unit i+1
-            Gm = yaw[i] - yaw[i + 1]
-            fcx = -(math.cos(Gm) * lam[i, 0] + math.sin(Gm) * lam[i, 1])
+            fcx = -(cG[i] * lam[i, 0] + sG[i] * lam[i, 1])
             Q += -(h - cp[i, C_Z]) * fcx + cp[i, C_XF] * vrear[i]
         if i > 0:  # unit i trails coupling i - 1
             Q += -(h - cp[i - 1, C_Z]) * lam[i - 1, 0]
@@ -367,13 +429,80 @@ def _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model):
 
 
 @njit(cache=True, error_model="numpy")
+def _wheel_linear(om, tq, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
+    """Closed-form backward-Euler wheel spin for a rolling wheel whose tyre stays in its linear range.
+
+    With F_x = c_s F_z sigma_x the residual g(om') = I_w (om' - om) - h (tq - R F_x(om')) is linear in om'
+    where the slip denominator is v_low (|om' R| < v_low) and, times |om'|, quadratic where it is |om' R|,
+    with a single root of the sign of om when the contact point moves that way (u_w om >= 0). The root is
+    taken in the denominator branch of om and accepted only if it lies in that branch, keeps the sign of om
+    and leaves the tyre in its linear range: it is then the root of the full residual. Returns
+    (ok, om', F_x, F_y); ok False means "use the bracketed solver"."""
+    if fz <= 0.0:  # unloaded: no tyre force, the explicit update is exact
+        x = om + h * tq / Iw
+        return x * om > 0.0, x, 0.0, 0.0
+    K = cs * fz
+    if abs(om * R) < vlow:
+        x = (Iw * om + h * tq + h * R * K * uw / vlow) / (Iw + h * R * R * K / vlow)
+        if abs(x * R) > vlow:
+            return False, om, 0.0, 0.0
+    else:  # I_w y^2 + bq y - cq = 0 for y = |om'|, with the contact speed us = sign(om) u_w >= 0
+        sg = 1.0 if om > 0.0 else -1.0
+        us = sg * uw
+        if us < 0.0:
+            return False, om, 0.0, 0.0
+        bq = h * K * R - Iw * sg * om - h * sg * tq
+        cq = h * K * us
+        sq = math.sqrt(bq * bq + 4.0 * Iw * cq)
+        y = (sq - bq) / (2.0 * Iw) if bq <= 0.0 else 2.0 * cq / (bq + sq)  # no cancellation either way
+        if y * R < vlow:
+            return False, om, 0.0, 0.0
+        x = sg * y
+    if x * om <= 0.0:  # the brake would reverse the wheel: the bracketed solver decides the lock
+        return False, om, 0.0, 0.0
+    sx, sy = wheel_slips(uw, vw, x, R, vlow)
+    fx = cs * fz * sx  # tyre_force in its linear range, term for term
+    fy = -ca * fz * sy
+    lim = linear_limit(model, mu, fz)
+    if fx * fx + fy * fy > lim * lim:
+        return False, om, 0.0, 0.0
+    return True, x, fx, fy
+
+
+@njit(cache=True, error_model="numpy")
 def _wheel_implicit(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
     """Backward-Euler wheel spin: I (om' - om) = h (T_drive - T_brake - R F_x(om')), with the brake as
-    Coulomb friction against the rotation. F_x rises monotonically with om', so the root lies between om
-    and the explicit (zero-tyre-stiffness) update; a Newton step with the linear-range tyre stiffness
-    finds it directly for a rolling wheel, regula falsi (Illinois) on the bracket otherwise.
-    A wheel whose update would reverse its rotation under the brake locks at 0. Returns om' and the
-    tyre forces there."""
+    Coulomb friction against the rotation; (fx0, fy0) are the tyre forces at om. A rolling wheel whose
+    tyre stays linear is solved in closed form (:func:`_wheel_linear`), any other by
+    :func:`_wheel_bracketed`. Returns om' and the tyre forces there."""
+    if abs(om) > 1e-9:
+        ok, x, fx, fy = _wheel_linear(om, tdrive - tb if om > 0.0 else tdrive + tb, uw, vw, R, Iw, h, fz, mu,
+                                      cs, ca, vlow, model)
+        if ok:
+            return x, fx, fy
+    return _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model)
+
+
+@njit(cache=True, error_model="numpy")
+def _wheel_update(om, tdrive, tb, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
+    """:func:`_wheel_implicit` that evaluates the tyre forces at om only when the closed form does not
+    apply (locked, saturated or reversing wheels)."""
+    if abs(om) > 1e-9:
+        ok, x, fx, fy = _wheel_linear(om, tdrive - tb if om > 0.0 else tdrive + tb, uw, vw, R, Iw, h, fz, mu,
+                                      cs, ca, vlow, model)
+        if ok:
+            return x, fx, fy
+    fx0, fy0 = _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model)
+    return _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model)
+
+
+@njit(cache=True, error_model="numpy")
+def _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
+    """The backward-Euler wheel equation of :func:`_wheel_implicit` solved iteratively, for any wheel.
+    F_x rises monotonically with om', so the root lies between om and the explicit (zero-tyre-stiffness)
+    update; a Newton step with the linear-range tyre stiffness finds it directly for a rolling wheel,
+    regula falsi (Illinois) on the bracket otherwise. A wheel whose update would reverse its rotation
+    under the brake locks at 0. Returns om' and the tyre forces there."""
     if om > 1e-9:
         tq = tdrive - tb
     elif om < -1e-9:
@@ -459,7 +588,6 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     A = axle.shape[1]
     C = coup.shape[1]
     h = dt / nsub
-    dw = np.zeros((A, 2))
     cw = np.ones((A, 2))
     sw = np.zeros((A, 2))
     uw = np.zeros((A, 2))
@@ -470,7 +598,6 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     lam = np.zeros((max(C, 1), 2))
     fxu_unit = np.zeros(U)
     fyu_axle = np.zeros(A)
-    f = np.zeros((U, 4))
     a0 = np.zeros((U, 4))
     e = np.zeros((U, max(C, 1), 2, 4))
     S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
@@ -480,6 +607,10 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     qs = np.zeros((A, 2))
     fzu = np.zeros((A, 2))
     vrear = np.zeros(U)
+    grav = np.zeros(3)
+    cG = np.ones(max(C, 1))
+    sG = np.zeros(max(C, 1))
+    emode = np.zeros((max(C, 1), 2, 3, 4))
     for n in range(N):
         un = unit[n]
         ax = axle[n]
@@ -488,31 +619,37 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
         vlow = ms[M_VLOW]
         afz = 1.0 - math.exp(-h / ms[M_TAUFZ])
         td = min(max(drive[n], -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
-        for _ in range(nsub):
-            # steering with rate limits
+        # what stays constant over the step, or changes only at the end of a substep
+        _gravity(ms, grav)
+        _coupling_modes(un, cp, uminv[n], C, emode, tmp4, tmp4b)
+        _articulation_trig(yaw[n], C, cG, sG)
+        for k in range(nsub):
+            # steering with rate limits; the wheel angles only when the steer moved
+            moved = k == 0
             for a in range(A):
                 smax = ax[a, A_SMAX]
                 if smax > 0.0:
                     cmd = min(max(steer_cmd[n, a], -smax), smax)
                     dmax = ax[a, A_SRATE] * h
-                    steer[n, a] += min(max(cmd - steer[n, a], -dmax), dmax)
-            _wheel_steer(steer[n], ax, A, dw, cw, sw)
+                    old = steer[n, a]
+                    steer[n, a] += min(max(cmd - old, -dmax), dmax)
+                    moved = moved or steer[n, a] != old
+            if moved:
+                _wheel_steer_cs(steer[n], ax, A, cw, sw)
             _contact_velocities(vel[n], ax, axle_unit, A, cw, sw, uw, vw)
             # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
-            _tyres(model, uw, vw, omega[n], fz[n], mu[n], ax, A, vlow, fx, fy)
             for a in range(A):
                 R = ax[a, A_R]
                 Iw = ax[a, A_IW]
                 for s in range(2):
+                    om = omega[n, a, s]
                     tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
-                    om_new, fxn, fyn = _wheel_implicit(
-                        omega[n, a, s], _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[n, a, s]), tb, fx[a, s], fy[a, s], uw[a, s], vw[a, s], R, Iw, h,
-                        fz[n, a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA], vlow, model)
-                    omega[n, a, s] = om_new
-                    fx[a, s] = fxn
-                    fy[a, s] = fyn
-            _accelerations(vel[n], yaw[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], ms, axle_unit, U, A, C,
-                           acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, tmp4, tmp4b)
+                    tdw = _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], om)
+                    omega[n, a, s], fx[a, s], fy[a, s] = _wheel_update(
+                        om, tdw, tb, uw[a, s], vw[a, s], R, Iw, h, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
+                        ax[a, A_CA], vlow, model)
+            _accelerations(vel[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], axle_unit, U, A, C, grav, cG, sG,
+                           emode, acc, lam, fxu_unit, fyu_axle, a0, e, S, b)
             for i in range(U):
                 for q in range(4):
                     vel[n, i, q] += h * acc[i, q]
@@ -522,9 +659,10 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
             s0 = math.sin(yaw[n, 0])
             pos[n, 0] += h * (c0 * vel[n, 0, 0] - s0 * vel[n, 0, 1])
             pos[n, 1] += h * (s0 * vel[n, 0, 0] + c0 * vel[n, 0, 1])
-            _project(vel[n], yaw[n], cp, C)
-            _fz_quasistatic(yaw[n], roll[n], lam, fxu_unit, fyu_axle, un, ax, cp, usup[n], ms, axle_unit, fcv,
-                            U, A, C, qs, vrear)
+            _articulation_trig(yaw[n], C, cG, sG)
+            _project(vel[n], cG, sG, cp, C)
+            _fz_loads(roll[n], lam, fxu_unit, fyu_axle, un, ax, cp, usup[n], axle_unit, fcv, U, A, C, grav[2], cG,
+                      sG, qs, vrear)
             for a in range(A):
                 for s in range(2):
                     fzu[a, s] = fz[n, a, s]
@@ -567,7 +705,14 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     for i in range(U):
         vel[i, 2] = x[o + 2 + i]
         vel[i, 3] = x[o + 2 + U + i]
-    _project(vel, yaw, cp, C)
+    grav = np.empty(3)
+    _gravity(ms, grav)
+    cG = np.ones(max(C, 1))
+    sG = np.zeros(max(C, 1))
+    _articulation_trig(yaw, C, cG, sG)
+    emode = np.zeros((max(C, 1), 2, 3, 4))
+    _coupling_modes(un, cp, uminv, C, emode, np.zeros(4), np.zeros(4))
+    _project(vel, cG, sG, cp, C)
     ow = o + 2 + 2 * U
     omega = x[ow:ow + 2 * A].copy().reshape((A, 2))
     fz = x[ow + 2 * A:ow + 4 * A].copy().reshape((A, 2))
@@ -585,16 +730,15 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     lam = np.zeros((max(C, 1), 2))
     fxu_unit = np.zeros(U)
     fyu_axle = np.zeros(A)
-    f = np.zeros((U, 4))
     a0 = np.zeros((U, 4))
     e = np.zeros((U, max(C, 1), 2, 4))
     S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
     b = np.zeros(max(2 * C, 1))
-    _accelerations(vel, yaw, roll, fx, fy, cw, sw, un, ax, cp, uminv, ms, axle_unit, U, A, C,
-                   acc, lam, fxu_unit, fyu_axle, f, a0, e, S, b, np.zeros(4), np.zeros(4))
+    _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
+                   acc, lam, fxu_unit, fyu_axle, a0, e, S, b)
     qs = np.zeros((A, 2))
-    _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, ms, axle_unit, fcv, U, A, C, qs,
-                    np.zeros(U))
+    _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, grav[2], cG, sG, qs,
+              np.zeros(U))
     c0 = math.cos(yaw[0])
     s0 = math.sin(yaw[0])
     out[0] = c0 * vel[0, 0] - s0 * vel[0, 1]
@@ -619,22 +763,31 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
 
 
 @njit(cache=True, error_model="numpy")
+def _all_finite(a, limit=_FMAX):
+    """True if every entry of ``a`` is finite and |entry| <= limit (a scalar loop: no temporary arrays)."""
+    for x in a.flat:
+        if not abs(x) <= limit:  # false for NaN, and for infinities as limit is finite
+            return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
 def first_non_finite(pos, yaw, roll, vel, omega, fz, tyre, hitch):
     """(env, quantity code) of the first non-finite entry, or (-1, -1). A diverged integration (speeds
     beyond 1000 m/s or rad/s, wheel speeds beyond 10^4 rad/s) counts as non-finite too: it is on its
     way to overflow."""
     N = pos.shape[0]
     for n in range(N):
-        if not np.isfinite(pos[n]).all():
+        if not _all_finite(pos[n]):
             return n, 0
-        if not (np.isfinite(yaw[n]).all() and np.isfinite(roll[n]).all()):
+        if not (_all_finite(yaw[n]) and _all_finite(roll[n])):
             return n, 1
-        if not np.isfinite(vel[n]).all() or np.abs(vel[n]).max() > 1e3:
+        if not _all_finite(vel[n], 1e3):
             return n, 2
-        if not np.isfinite(omega[n]).all() or np.abs(omega[n]).max() > 1e4:
+        if not _all_finite(omega[n], 1e4):
             return n, 3
-        if not (np.isfinite(fz[n]).all() and np.isfinite(tyre[n]).all()):
+        if not (_all_finite(fz[n]) and _all_finite(tyre[n])):
             return n, 4
-        if not np.isfinite(hitch[n]).all():
+        if not _all_finite(hitch[n]):
             return n, 5
     return -1, -1
