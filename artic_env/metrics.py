@@ -37,14 +37,13 @@ class PathHistory:
         """Start the trails at ``xy`` with a straight lead-in of ``back_m`` behind it along ``heading``
         (the vehicle starts in line, as if it had driven straight)."""
         N = self.buf.shape[0]
-        mask = np.ones(N, bool) if mask is None else np.asarray(mask, bool)
+        rows = np.arange(N) if mask is None else np.nonzero(np.asarray(mask, bool))[0]
         n = int(min(back_m / self.ds, self.K // 2)) + 1
         d = np.linspace(-(n - 1) * self.ds, 0.0, n)
-        hd = np.broadcast_to(np.asarray(heading, float), (N,))
-        xy = np.asarray(xy, float)
-        pts = xy[:, None, :] + d[None, :, None] * np.stack([np.cos(hd), np.sin(hd)], -1)[:, None, :]
-        self.buf[mask, :n] = pts[mask]
-        self.count[mask] = n
+        hd = np.broadcast_to(np.asarray(heading, float), (N,))[rows]
+        xy = np.asarray(xy, float)[rows]  # only the rows being reset are computed
+        self.buf[rows, :n] = xy[:, None, :] + d[None, :, None] * np.stack([np.cos(hd), np.sin(hd)], -1)[:, None, :]
+        self.count[rows] = n
 
     def append(self, xy: np.ndarray) -> None:
         N = self.buf.shape[0]
