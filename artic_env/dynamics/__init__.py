@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
+from numba import njit
 
 from .params import (A_HT, A_R, A_X, C_XF, C_XR, G, Params, U_XF, U_XR, build_params)
 from . import yawroll
@@ -105,12 +106,31 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
     return st
 
 
+@njit(cache=True)
+def _within(a, limit):
+    """Every entry of the 1-D array ``a`` finite with magnitude <= ``limit`` (no temporaries)."""
+    for k in range(a.size):
+        v = a[k]
+        if not (math.isfinite(v) and abs(v) <= limit):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _state_ok(pos, yaw, roll, vel, omega, fz, tyre, hitch):
+    """True when ``first_non_finite`` would find nothing (same tests, one pass, no allocation)."""
+    return (_within(pos, np.inf) and _within(yaw, np.inf) and _within(roll, np.inf) and _within(vel, 1e3)
+            and _within(omega, 1e4) and _within(fz, np.inf) and _within(tyre, np.inf) and _within(hitch, np.inf))
+
+
 def check_inputs(inputs: Inputs, params: Params) -> None:
     N, A = params.n_envs, params.n_axles
     for name, arr, shape in (("steer", inputs.steer, (N, A)), ("drive", inputs.drive, (N,)),
                              ("brake", inputs.brake, (N, A, 2))):
         if np.shape(arr) != shape:
             raise ValueError(f"inputs.{name} has shape {np.shape(arr)}, expected {shape}")
+        if isinstance(arr, np.ndarray) and arr.dtype == np.float64 and _within(arr.ravel(), np.inf):
+            continue
         ok = np.isfinite(arr)
         if not ok.all():
             idx = np.argwhere(~ok)[0]
@@ -138,6 +158,9 @@ _QUANTITIES = ("tractor position", "yaw or roll angle", "unit velocity", "wheel 
 
 
 def check_finite(s: State, before: State | None = None) -> None:
+    if _state_ok(s.pos.ravel(), s.yaw.ravel(), s.roll.ravel(), s.vel.ravel(), s.omega.ravel(), s.fz.ravel(),
+                 s.tyre.ravel(), s.hitch.ravel()):
+        return  # the common case; otherwise locate the first bad entry for the message
     n, q = yawroll.first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
     if n >= 0:
         t = float(before.t[n]) if before is not None else float(s.t[n])
@@ -151,20 +174,20 @@ def _rot(yaw):
     return np.cos(yaw), np.sin(yaw)
 
 
-def unit_positions(state: State, params: Params) -> np.ndarray:
-    """CG of every unit in the world frame, (N, U, 2), from the tractor's and the chain geometry."""
+def unit_positions(state: State, params: Params, cos_yaw=None, sin_yaw=None) -> np.ndarray:
+    """CG of every unit in the world frame, (N, U, 2), from the tractor's and the chain geometry
+    (``cos_yaw``, ``sin_yaw``: the cosines and sines of ``state.yaw`` if already at hand)."""
     N, U = state.yaw.shape
+    c, s = (np.cos(state.yaw), np.sin(state.yaw)) if cos_yaw is None else (cos_yaw, sin_yaw)
     out = np.empty((N, U, 2))
     out[:, 0] = state.pos
     for j in range(U - 1):
-        c, s = _rot(state.yaw[:, j])
         xf = params.coup[:, j, C_XF]
-        hx = out[:, j, 0] + c * xf
-        hy = out[:, j, 1] + s * xf
-        c2, s2 = _rot(state.yaw[:, j + 1])
+        hx = out[:, j, 0] + c[:, j] * xf
+        hy = out[:, j, 1] + s[:, j] * xf
         xr = params.coup[:, j, C_XR]
-        out[:, j + 1, 0] = hx - c2 * xr
-        out[:, j + 1, 1] = hy - s2 * xr
+        out[:, j + 1, 0] = hx - c[:, j + 1] * xr
+        out[:, j + 1, 1] = hy - s[:, j + 1] * xr
     return out
 
 
@@ -173,15 +196,26 @@ def body_point(state: State, cg: np.ndarray, unit: int, x_local, y_local=0.0) ->
     return np.stack([cg[:, unit, 0] + c * x_local - s * y_local, cg[:, unit, 1] + s * x_local + c * y_local], axis=-1)
 
 
+def _points_on_axis(cg, c, s, units, x_local) -> np.ndarray:
+    """World positions (N, K, 2) of points on the longitudinal axis of units ``units`` (K,) at body
+    x ``x_local`` (N, K): all points of one kind in a single vectorised pass."""
+    out = np.empty(x_local.shape + (2,))
+    np.multiply(c[:, units], x_local, out=out[..., 0])
+    np.multiply(s[:, units], x_local, out=out[..., 1])
+    out += cg[:, units]
+    return out
+
+
 def geometry(state: State, params: Params) -> dict:
     """World positions (N, ..., 2) of CGs, front/rear ends, hitch points and axle centres."""
-    cg = unit_positions(state, params)
-    U, C, A = params.n_units, params.n_couplings, params.n_axles
-    front = np.stack([body_point(state, cg, i, params.unit[:, i, U_XF]) for i in range(U)], axis=1)
-    rear = np.stack([body_point(state, cg, i, params.unit[:, i, U_XR]) for i in range(U)], axis=1)
-    hitch = (np.stack([body_point(state, cg, j, params.coup[:, j, C_XF]) for j in range(C)], axis=1)
-             if C else np.zeros((state.n_envs, 0, 2)))
-    axles = np.stack([body_point(state, cg, params.axle_unit[a], params.axle[:, a, A_X]) for a in range(A)], axis=1)
+    c, s = np.cos(state.yaw), np.sin(state.yaw)
+    cg = unit_positions(state, params, c, s)
+    U, C = params.n_units, params.n_couplings
+    units = np.arange(U)
+    front = _points_on_axis(cg, c, s, units, params.unit[:, :, U_XF])
+    rear = _points_on_axis(cg, c, s, units, params.unit[:, :, U_XR])
+    hitch = _points_on_axis(cg, c, s, units[:C], params.coup[:, :, C_XF])
+    axles = _points_on_axis(cg, c, s, params.axle_unit, params.axle[:, :, A_X])
     return {"cg": cg, "front": front, "rear": rear, "hitch": hitch, "axle": axles}
 
 
