@@ -215,6 +215,15 @@ def closest_on_polyline(xy, n, lo, hi, px, py):
 
 
 @njit(cache=True, error_model="numpy")
+def _project_one(xy, s, hd, kappa, n, lo, hi, px, py):
+    """Projection of (px, py) onto segments lo .. hi-1 of environment n's polyline: s, signed lateral
+    offset (left +), heading, curvature, segment index."""
+    bj, bt, d2, sg = closest_on_polyline(xy, n, lo, hi, px, py)
+    return (s[n, bj] + bt * (s[n, bj + 1] - s[n, bj]), sg * math.sqrt(d2), hd[n, bj] + bt * (hd[n, bj + 1] - hd[n, bj]),
+            kappa[n, bj + 1], bj)
+
+
+@njit(cache=True, error_model="numpy")
 def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
     """Closest point of each environment's polyline to its query point (windowed around hint unless
     ``full``). Returns s, signed lateral offset (left +), heading, curvature, segment index."""
@@ -227,12 +236,27 @@ def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
     for n in range(N):
         lo = 0 if full else max(hint[n] - back, 0)
         hi = K - 1 if full else min(hint[n] + ahead, K - 1)
-        bj, bt, d2, sg = closest_on_polyline(xy, n, lo, hi, pts[n, 0], pts[n, 1])
-        lat[n] = sg * math.sqrt(d2)
-        s_out[n] = s[n, bj] + bt * (s[n, bj + 1] - s[n, bj])
-        h_out[n] = hd[n, bj] + bt * (hd[n, bj + 1] - hd[n, bj])
-        k_out[n] = kappa[n, bj + 1]
-        idx[n] = bj
+        s_out[n], lat[n], h_out[n], k_out[n], idx[n] = _project_one(xy, s, hd, kappa, n, lo, hi, pts[n, 0], pts[n, 1])
+    return s_out, lat, h_out, k_out, idx
+
+
+@njit(cache=True, error_model="numpy")
+def _project_many_kernel(xy, s, hd, kappa, pts, hint, back, ahead):
+    """``_project_kernel`` (windowed) for M points per environment, pts (N, M, 2) and hint (N, M):
+    one pass over the environments, so each one's nearby route samples are fetched once."""
+    N, K = s.shape
+    M = pts.shape[1]
+    s_out = np.empty((N, M))
+    lat = np.empty((N, M))
+    h_out = np.empty((N, M))
+    k_out = np.empty((N, M))
+    idx = np.empty((N, M), np.int64)
+    for n in range(N):
+        for m in range(M):
+            lo = max(hint[n, m] - back, 0)
+            hi = min(hint[n, m] + ahead, K - 1)
+            s_out[n, m], lat[n, m], h_out[n, m], k_out[n, m], idx[n, m] = _project_one(
+                xy, s, hd, kappa, n, lo, hi, pts[n, m, 0], pts[n, m, 1])
     return s_out, lat, h_out, k_out, idx
 
 
@@ -245,6 +269,42 @@ def _curvature_kernel(s, kappa, q):
             j = np.searchsorted(s[n], q[n, m])
             j = min(max(j, 1), s.shape[1] - 1)
             out[n, m] = kappa[n, j]
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _search_from(sn, x, j):
+    """``np.searchsorted(sn, x)`` for the sorted row ``sn``, found by galloping out from index ``j``
+    (a few nearby probes instead of a binary search over the whole row)."""
+    K = sn.shape[0]
+    j = min(max(j, 0), K - 1)
+    step = 1
+    if sn[j] < x:  # the answer is after j: bracket it in [lo, hi)
+        lo, p = j + 1, j + 1
+        while p < K and sn[p] < x:
+            lo = p + 1
+            p = j + 2 * step
+            step *= 2
+        hi = min(p + 1, K)
+    else:  # the answer is at or before j
+        hi, p = j + 1, j - 1
+        while p >= 0 and sn[p] >= x:
+            hi = p + 1
+            p = j - 2 * step
+            step *= 2
+        lo = max(p + 1, 0)
+    return lo + np.searchsorted(sn[lo:hi], x)
+
+
+@njit(cache=True, error_model="numpy")
+def _curvature_from_kernel(s, kappa, q, start):
+    N, M = q.shape
+    out = np.empty((N, M))
+    for n in range(N):
+        j = start[n]
+        for m in range(M):
+            j = _search_from(s[n], q[n, m], j)
+            out[n, m] = kappa[n, min(max(j, 1), s.shape[1] - 1)]
     return out
 
 
@@ -312,9 +372,31 @@ class RouteBatch:
             hint[r] = self.project(pts[r], rows=r).index
         return self.project(pts, hint, back=back, ahead=ahead)
 
-    def curvature_at(self, s: np.ndarray) -> np.ndarray:
-        """Curvature at distances ``s`` (N, M) along each environment's route."""
-        return _curvature_kernel(self.s, self.curvature, np.ascontiguousarray(s, dtype=float))
+    def project_many(self, pts: np.ndarray, hint: np.ndarray | None, reset: np.ndarray | None,
+                     back: int = 6, ahead: int = 14) -> Projection:
+        """``project_tracked`` for M points per environment at once: ``pts`` (N, M, 2), ``hint`` (N, M)
+        or None; the Projection's arrays are (N, M). Point m of every environment gives exactly what
+        ``project_tracked(pts[:, m], hint[:, m], reset)`` gives."""
+        pts = np.ascontiguousarray(pts, dtype=float)
+        N, M = pts.shape[:2]
+        if hint is None:
+            hint = np.stack([self.project(pts[:, m]).index for m in range(M)], axis=1)
+        elif reset is not None and np.any(reset):
+            r = np.nonzero(reset)[0]
+            hint = hint.copy()
+            for m in range(M):
+                hint[r, m] = self.project(pts[r, m], rows=r).index
+        s, lat, hd, k, idx = _project_many_kernel(self.xy, self.s, self.heading, self.curvature, pts,
+                                                  np.ascontiguousarray(hint, dtype=np.int64), int(back), int(ahead))
+        return Projection(s, lat, hd, k, idx)
+
+    def curvature_at(self, s: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
+        """Curvature at distances ``s`` (N, M) along each environment's route. ``start`` (N,), a sample
+        index near ``s`` (e.g. a projection's segment index), only speeds up the search."""
+        q = np.ascontiguousarray(s, dtype=float)
+        if start is None:
+            return _curvature_kernel(self.s, self.curvature, q)
+        return _curvature_from_kernel(self.s, self.curvature, q, np.ascontiguousarray(start, dtype=np.int64))
 
     def at(self, s: np.ndarray):
         """Position (N, 2) and heading (N,) at distance ``s`` (N,) along each route."""

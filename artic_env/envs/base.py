@@ -286,13 +286,9 @@ class ArticTask:
     def unit_lane_errors(self) -> np.ndarray:
         """Lateral offset from the route (N, 2U): every unit's CG and rear end (windowed search)."""
         geo = self.geo
-        out = np.zeros((self.N, 2 * self.U))
-        if not hasattr(self, "_lane_hints"):
-            self._lane_hints = {}
-        for i in range(self.U):
-            for k, pt in enumerate((geo["cg"][:, i], geo["rear"][:, i])):
-                key = (i, k)
-                pr = self.routes.project_tracked(pt, self._lane_hints.get(key), self._reset_flags)
-                self._lane_hints[key] = pr.index
-                out[:, 2 * i + k] = pr.lateral
-        return out
+        pts = np.empty((self.N, 2 * self.U, 2))
+        pts[:, 0::2] = geo["cg"]
+        pts[:, 1::2] = geo["rear"]
+        pr = self.routes.project_many(pts, getattr(self, "_lane_hints", None), self._reset_flags)
+        self._lane_hints = pr.index
+        return pr.lateral

@@ -177,7 +177,8 @@ class BrakeBendTask(ArticTask):
     def observe(self):
         st = self.state
         lat, herr, s = self.route_errors()
-        curv = self.routes.curvature_at(s[:, None] + np.array([0.0, 10.0, 20.0, 40.0])[None, :])
+        curv = self.routes.curvature_at(s[:, None] + np.array([0.0, 10.0, 20.0, 40.0])[None, :],
+                                         self.driver.last.index)
         art = dyn.articulation(st)
         art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
         obs = np.concatenate([

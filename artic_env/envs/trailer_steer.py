@@ -136,7 +136,7 @@ class TrailerSteerTask(ArticTask):
             hd[:, i - 1] = (heading - st.yaw[:, i] + np.pi) % (2 * np.pi) - np.pi
         proj = self.driver.last
         s_front = proj.s - self.driver.gains.preview_m
-        curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :])
+        curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :], proj.index)
         art = dyn.articulation(st)
         art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
         return np.concatenate([st.vel[:, 0, :1] / 5.0, st.vel[:, 0, 2:3] / 0.5, art / 0.5, art_rate / 0.5, off,
