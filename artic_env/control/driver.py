@@ -57,10 +57,10 @@ class Driver:
         self.drive_R = params.axle[:, drive_axles[0], A_R]
         self.last = None
 
-    def reset(self, state: State, mask=None) -> None:
+    def reset(self, state: State, mask=None, front_axle=None) -> None:
         """Locate the preview point on the route for the environments in ``mask`` (a whole-route
-        search for those; the others keep their position)."""
-        pts = self._preview_point(state)
+        search for those; the others keep their position). ``front_axle`` as in ``steer``."""
+        pts = self._preview_point(state, front_axle)
         reset = np.ones(len(pts), bool) if (mask is None or self.hint is None) else np.asarray(mask, bool)
         proj = self.route.project_tracked(pts, self.hint, reset, back=6, ahead=16)
         self.hint = proj.index

@@ -183,9 +183,9 @@ class ArticTask:
             self.state.assign(int(i), si)
         self.driver.mass = self.params.total_mass()
         self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
-        self.driver.reset(self.state, mask)
         geo = dyn.geometry(self.state, self.params)
         self.geo = geo
+        self.driver.reset(self.state, mask, front_axle=geo["axle"][:, 0])
         self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
         self.steps[idx] = 0
         self.max_art[idx] = 0.0

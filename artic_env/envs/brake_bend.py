@@ -143,7 +143,7 @@ class BrakeBendTask(ArticTask):
         self.brake_t0[idx] = np.nan
         self.pedal[idx] = 0.0
         self.failure[idx] = 0
-        self.driver.steer(self.state)  # locate the preview point for the first observation
+        self.driver.steer(self.state, self.geo["axle"][:, 0])  # locate the preview point for the first observation
 
     def reset_info(self, i):
         return {"speed_kmh": float(self.state.vel[i, 0, 0] * 3.6), "mu": float(self.ep["mu"][i]),

@@ -83,7 +83,7 @@ class LaneChangeTask(ArticTask):
     def on_reset(self, idx):
         self.peak[idx] = 0.0
         self.failed[idx] = False
-        self.driver.steer(self.state)
+        self.driver.steer(self.state, self.geo["axle"][:, 0])
 
     def apply_action(self, a):
         delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
@@ -96,7 +96,7 @@ class LaneChangeTask(ArticTask):
 
     def observe(self):
         st = self.state
-        geo = dyn.geometry(st, self.params)
+        geo = self.geo  # geometry of the current state (set by every step and reset)
         off = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
             left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)

@@ -99,7 +99,7 @@ class SplitBrakeTask(ArticTask):
     def on_reset(self, idx):
         self.brake_t0[idx] = np.nan
         self.pedal[idx] = 0.0
-        self.driver.steer(self.state)
+        self.driver.steer(self.state, self.geo["axle"][:, 0])
 
     def reset_info(self, i):
         return {"speed_kmh": float(self.state.vel[i, 0, 0] * 3.6), "mu": float(self.ep["mu"][i]),

@@ -115,7 +115,7 @@ class TrailerSteerTask(ArticTask):
 
     def on_reset(self, idx):
         self.failed[idx] = False
-        self.driver.steer(self.state)
+        self.driver.steer(self.state, self.geo["axle"][:, 0])
 
     def apply_action(self, a):
         delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
@@ -127,7 +127,7 @@ class TrailerSteerTask(ArticTask):
 
     def observe(self):
         st = self.state
-        geo = dyn.geometry(st, self.params)
+        geo = self.geo  # geometry of the current state (set by every step and reset)
         off = np.zeros((self.N, self.U - 1))
         hd = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
