@@ -11,6 +11,7 @@ projection stays defined past the end. ``lateral`` is positive to the left of th
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
@@ -26,13 +27,30 @@ class RouteError(ValueError):
     pass
 
 
+@functools.lru_cache(maxsize=64)
+def _straight_points(L: float, ds: float):
+    """``_seg_points`` of a straight (read-only arrays, cached: environments rebuild routes with the
+    same approach and tail straights at every reset)."""
+    n = max(int(math.ceil(L / ds)), 1)
+    s = np.linspace(0.0, L, n + 1)
+    out = (s, np.zeros_like(s), np.zeros_like(s), np.zeros_like(s))
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _lead_offsets(n_lead: int, ds: float) -> np.ndarray:
+    """Distances of the lead-in samples behind a route's start (read-only, cached)."""
+    back = np.linspace(-n_lead * ds, 0.0, n_lead + 1) if n_lead else np.array([0.0])
+    back.flags.writeable = False
+    return back
+
+
 def _seg_points(kind: str, spec: Mapping[str, float], ds: float):
     """Local samples (x, y, heading, curvature) of one segment starting at the origin heading +x."""
     if kind == "straight":
-        L = float(spec["length_m"])
-        n = max(int(math.ceil(L / ds)), 1)
-        s = np.linspace(0.0, L, n + 1)
-        return s, np.zeros_like(s), np.zeros_like(s), np.zeros_like(s)
+        return _straight_points(float(spec["length_m"]), float(ds))
     if kind == "arc":
         R = float(spec["radius_m"])
         ang = math.radians(float(spec["angle_deg"]))
@@ -63,12 +81,12 @@ def parse_segments(segments: Sequence[Any], where: str = "route") -> list[tuple[
         raise RouteError(f"{where}: expected a non-empty list of segments")
     for k, seg in enumerate(segments):
         w = f"{where}[{k}]"
-        if not isinstance(seg, Mapping) or len(seg) != 1:
+        if not isinstance(seg, (dict, Mapping)) or len(seg) != 1:  # dict first: the fast common case
             raise RouteError(f"{w}: each segment is a one-key mapping like {{straight: {{length_m: 50}}}}")
         (kind, spec), = seg.items()
         if kind not in SEGMENT_KEYS:
             raise RouteError(f"{w}: unknown segment type {kind!r} (use {', '.join(SEGMENT_KEYS)})")
-        if not isinstance(spec, Mapping):
+        if not isinstance(spec, (dict, Mapping)):
             raise RouteError(f"{w}.{kind}: expected a mapping of parameters")
         keys = set(spec)
         if keys != SEGMENT_KEYS[kind]:
@@ -110,7 +128,7 @@ class Route:
         self.ds = ds
         self.lead_m = float(lead_m)
         n_lead = int(math.ceil(lead_m / ds)) if lead_m > 0 else 0
-        back = np.linspace(-n_lead * ds, 0.0, n_lead + 1) if n_lead else np.array([0.0])
+        back = _lead_offsets(n_lead, float(ds))
         xs = [start[0] + back * math.cos(heading)]
         ys = [start[1] + back * math.sin(heading)]
         hs, ks = [np.full(back.size, float(heading))], [np.zeros(back.size)]
