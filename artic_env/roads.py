@@ -233,15 +233,6 @@ def closest_on_polyline(xy, n, lo, hi, px, py):
 
 
 @njit(cache=True, error_model="numpy")
-def _project_one(xy, s, hd, kappa, n, lo, hi, px, py):
-    """Projection of (px, py) onto segments lo .. hi-1 of environment n's polyline: s, signed lateral
-    offset (left +), heading, curvature, segment index."""
-    bj, bt, d2, sg = closest_on_polyline(xy, n, lo, hi, px, py)
-    return (s[n, bj] + bt * (s[n, bj + 1] - s[n, bj]), sg * math.sqrt(d2), hd[n, bj] + bt * (hd[n, bj + 1] - hd[n, bj]),
-            kappa[n, bj + 1], bj)
-
-
-@njit(cache=True, error_model="numpy")
 def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
     """Closest point of each environment's polyline to its query point (windowed around hint unless
     ``full``). Returns s, signed lateral offset (left +), heading, curvature, segment index."""
@@ -254,28 +245,32 @@ def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
     for n in range(N):
         lo = 0 if full else max(hint[n] - back, 0)
         hi = K - 1 if full else min(hint[n] + ahead, K - 1)
-        s_out[n], lat[n], h_out[n], k_out[n], idx[n] = _project_one(xy, s, hd, kappa, n, lo, hi, pts[n, 0], pts[n, 1])
+        bj, bt, d2, sg = closest_on_polyline(xy, n, lo, hi, pts[n, 0], pts[n, 1])
+        lat[n] = sg * math.sqrt(d2)
+        s_out[n] = s[n, bj] + bt * (s[n, bj + 1] - s[n, bj])
+        h_out[n] = hd[n, bj] + bt * (hd[n, bj + 1] - hd[n, bj])
+        k_out[n] = kappa[n, bj + 1]
+        idx[n] = bj
     return s_out, lat, h_out, k_out, idx
 
 
 @njit(cache=True, error_model="numpy")
-def _project_many_kernel(xy, s, hd, kappa, pts, hint, back, ahead):
-    """``_project_kernel`` (windowed) for M points per environment, pts (N, M, 2) and hint (N, M):
-    one pass over the environments, so each one's nearby route samples are fetched once."""
-    N, K = s.shape
+def _lateral_many_kernel(xy, pts, hint, back, ahead):
+    """Signed lateral offset (left +) and segment index of M points per environment, pts (N, M, 2),
+    searched in the window hint-back .. hint+ahead (N, M) as ``_project_kernel`` does: one pass over
+    the environments, reading only the route's points (each environment's nearby samples once)."""
+    N, K = xy.shape[0], xy.shape[1]
     M = pts.shape[1]
-    s_out = np.empty((N, M))
     lat = np.empty((N, M))
-    h_out = np.empty((N, M))
-    k_out = np.empty((N, M))
     idx = np.empty((N, M), np.int64)
     for n in range(N):
         for m in range(M):
             lo = max(hint[n, m] - back, 0)
             hi = min(hint[n, m] + ahead, K - 1)
-            s_out[n, m], lat[n, m], h_out[n, m], k_out[n, m], idx[n, m] = _project_one(
-                xy, s, hd, kappa, n, lo, hi, pts[n, m, 0], pts[n, m, 1])
-    return s_out, lat, h_out, k_out, idx
+            bj, bt, d2, sg = closest_on_polyline(xy, n, lo, hi, pts[n, m, 0], pts[n, m, 1])
+            lat[n, m] = sg * math.sqrt(d2)
+            idx[n, m] = bj
+    return lat, idx
 
 
 @njit(cache=True, error_model="numpy")
@@ -390,11 +385,12 @@ class RouteBatch:
             hint[r] = self.project(pts[r], rows=r).index
         return self.project(pts, hint, back=back, ahead=ahead)
 
-    def project_many(self, pts: np.ndarray, hint: np.ndarray | None, reset: np.ndarray | None,
-                     back: int = 6, ahead: int = 14) -> Projection:
-        """``project_tracked`` for M points per environment at once: ``pts`` (N, M, 2), ``hint`` (N, M)
-        or None; the Projection's arrays are (N, M). Point m of every environment gives exactly what
-        ``project_tracked(pts[:, m], hint[:, m], reset)`` gives."""
+    def lateral_many(self, pts: np.ndarray, hint: np.ndarray | None, reset: np.ndarray | None,
+                     back: int = 6, ahead: int = 14) -> tuple[np.ndarray, np.ndarray]:
+        """Lateral offsets and segment indices (N, M) of M points per environment, ``pts`` (N, M, 2),
+        tracked like ``project_tracked`` (``hint`` (N, M) or None; whole-route search first for the
+        environments in ``reset``): point m gives exactly ``project_tracked(pts[:, m], hint[:, m],
+        reset)``'s lateral and index, in one pass."""
         pts = np.ascontiguousarray(pts, dtype=float)
         N, M = pts.shape[:2]
         if hint is None:
@@ -404,9 +400,7 @@ class RouteBatch:
             hint = hint.copy()
             for m in range(M):
                 hint[r, m] = self.project(pts[r, m], rows=r).index
-        s, lat, hd, k, idx = _project_many_kernel(self.xy, self.s, self.heading, self.curvature, pts,
-                                                  np.ascontiguousarray(hint, dtype=np.int64), int(back), int(ahead))
-        return Projection(s, lat, hd, k, idx)
+        return _lateral_many_kernel(self.xy, pts, np.ascontiguousarray(hint, dtype=np.int64), int(back), int(ahead))
 
     def curvature_at(self, s: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
         """Curvature at distances ``s`` (N, M) along each environment's route. ``start`` (N,), a sample

@@ -289,6 +289,6 @@ class ArticTask:
         pts = np.empty((self.N, 2 * self.U, 2))
         pts[:, 0::2] = geo["cg"]
         pts[:, 1::2] = geo["rear"]
-        pr = self.routes.project_many(pts, getattr(self, "_lane_hints", None), self._reset_flags)
-        self._lane_hints = pr.index
-        return pr.lateral
+        lateral, self._lane_hints = self.routes.lateral_many(pts, getattr(self, "_lane_hints", None),
+                                                             self._reset_flags)
+        return lateral
