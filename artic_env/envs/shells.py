@@ -132,12 +132,42 @@ class ArticVectorEnv(gym.vector.VectorEnv):
         done = term | trunc
         if done.any():
             idx = np.nonzero(done)[0]
-            for i in idx:
-                final_info = {k: _row(v, int(i)) for k, v in info.items()}
-                infos = self._add_info(infos, {"final_obs": obs[i].copy(), "final_info": final_info}, int(i))
+            final_info = self._final_info(info, idx)
+            if final_info is None:  # an info value of a kind without a batched rule: gymnasium's per-env path
+                for i in idx:
+                    row = {k: _row(v, int(i)) for k, v in info.items()}
+                    infos = self._add_info(infos, {"final_obs": obs[i].copy(), "final_info": row}, int(i))
+            else:
+                final_obs = np.full(self.num_envs, None, dtype=object)
+                for i in idx:
+                    final_obs[i] = obs[i].copy()
+                infos["final_obs"], infos["_final_obs"] = final_obs, done.copy()
+                infos["final_info"], infos["_final_info"] = final_info, done.copy()
             self.task.reset_envs(idx)
             obs[idx] = np.clip(self.task.observe()[idx], -OBS_LIMIT, OBS_LIMIT)
         return obs, r, term, trunc, infos
+
+    def _final_info(self, info: dict, idx: np.ndarray) -> dict | None:
+        """``infos['final_info']`` for the finished environments ``idx``, batched: exactly what
+        gymnasium's ``_add_info`` builds from each one's row (``_row``), i.e. a zero (or None) array
+        with those rows filled and a mask per key. None if a value is of a kind this does not cover."""
+        mask = np.zeros(self.num_envs, bool)
+        mask[idx] = True
+        out = {}
+        for k, v in info.items():
+            if not isinstance(v, np.ndarray) or v.ndim == 0:
+                return None
+            if v.ndim > 1:  # rows are arrays: kept with their dtype
+                arr = np.zeros(v.shape, dtype=v.dtype)
+            elif v.dtype.kind in "biuf":  # rows become Python bool, int or float
+                arr = np.zeros(self.num_envs, dtype={"b": bool, "i": int, "u": int, "f": float}[v.dtype.kind])
+            elif v.dtype == object and all(isinstance(v[i], str) for i in idx):
+                arr = np.full(self.num_envs, None, dtype=object)
+            else:
+                return None
+            arr[idx] = v[idx]
+            out[k], out[f"_{k}"] = arr, mask.copy()
+        return out
 
     def render(self):
         if self.render_mode is None:
