@@ -255,6 +255,19 @@ def _project_kernel(xy, s, hd, kappa, pts, hint, back, ahead, full):
 
 
 @njit(cache=True, error_model="numpy")
+def _closest_rows_kernel(xy, rows, pts):
+    """Whole-route search: closest segment (R, M) of environment rows[k]'s polyline to each of the
+    points pts[k] (R, M, 2); ``_project_kernel(..., full=True)``'s index without copying the rows."""
+    R, M = pts.shape[0], pts.shape[1]
+    K = xy.shape[1]
+    idx = np.empty((R, M), np.int64)
+    for k in range(R):
+        for m in range(M):
+            idx[k, m] = closest_on_polyline(xy, rows[k], 0, K - 1, pts[k, m, 0], pts[k, m, 1])[0]
+    return idx
+
+
+@njit(cache=True, error_model="numpy")
 def _lateral_many_kernel(xy, pts, hint, back, ahead):
     """Signed lateral offset (left +) and segment index of M points per environment, pts (N, M, 2),
     searched in the window hint-back .. hint+ahead (N, M) as ``_project_kernel`` does: one pass over
@@ -382,8 +395,14 @@ class RouteBatch:
         elif reset is not None and np.any(reset):
             r = np.nonzero(reset)[0]
             hint = hint.copy()
-            hint[r] = self.project(pts[r], rows=r).index
+            hint[r] = self.closest_rows(r, pts[r][:, None])[:, 0]
         return self.project(pts, hint, back=back, ahead=ahead)
+
+    def closest_rows(self, rows: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """Closest segment index (R, M) on the whole route of environment ``rows[k]`` to each point
+        ``pts[k, m]`` (R, M, 2): the index ``project(pts[:, m], rows=rows)`` gives, without copying rows."""
+        return _closest_rows_kernel(self.xy, np.ascontiguousarray(rows, dtype=np.int64),
+                                    np.ascontiguousarray(pts, dtype=float))
 
     def lateral_many(self, pts: np.ndarray, hint: np.ndarray | None, reset: np.ndarray | None,
                      back: int = 6, ahead: int = 14) -> tuple[np.ndarray, np.ndarray]:
@@ -394,12 +413,11 @@ class RouteBatch:
         pts = np.ascontiguousarray(pts, dtype=float)
         N, M = pts.shape[:2]
         if hint is None:
-            hint = np.stack([self.project(pts[:, m]).index for m in range(M)], axis=1)
+            hint = self.closest_rows(np.arange(N), pts)
         elif reset is not None and np.any(reset):
             r = np.nonzero(reset)[0]
             hint = hint.copy()
-            for m in range(M):
-                hint[r, m] = self.project(pts[r, m], rows=r).index
+            hint[r] = self.closest_rows(r, pts[r])
         return _lateral_many_kernel(self.xy, pts, np.ascontiguousarray(hint, dtype=np.int64), int(back), int(ahead))
 
     def curvature_at(self, s: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
