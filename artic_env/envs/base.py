@@ -23,12 +23,13 @@ import yaml
 from .. import dynamics as dyn
 from ..control.driver import Driver, DriverGains
 from ..dynamics.params import A_SMAX, A_X, Params, build_params
-from ..metrics import PathHistory, jackknife_flags, ltr, rollover_flags
+from ..metrics import PathHistory, ltr, rollover_flags
 from ..roads import Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
 FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover")
+FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
 
 
 def load_env_config(env_id: str) -> dict:
@@ -245,17 +246,18 @@ class ArticTask:
         self.trail.append(self._lead_point(geo))
         self.geo = geo
         art = np.degrees(dyn.articulation(st))
+        abs_art = np.abs(art)
         off = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
             left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
             off[:, i - 1] = left * turn
-        self.max_art = np.maximum(self.max_art, np.abs(art))
+        self.max_art = np.maximum(self.max_art, abs_art)
         self.max_off = np.maximum(self.max_off, np.abs(off))
         proj = self.driver.last
         return {
             "articulation_deg": art,
             "offtracking_m": off,
-            "jackknife": jackknife_flags(st, self.cfg["jackknife_deg"]).any(axis=1) if self.C else np.zeros(self.N, bool),
+            "jackknife": (abs_art > self.cfg["jackknife_deg"]).any(axis=1) if self.C else np.zeros(self.N, bool),
             "rollover": rollover_flags(st, p).any(axis=1),
             "lane_error_m": proj.lateral.copy() if proj is not None else np.zeros(self.N),
             "speed_kmh": st.vel[:, 0, 0] * 3.6,

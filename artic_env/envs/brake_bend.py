@@ -70,9 +70,10 @@ from .. import dynamics as dyn
 from ..control.driver import BrakeProfile
 from ..dynamics.params import A_TBMAX, A_X, G
 from ..roads import Route
-from .base import FAILURES, ArticTask
+from .base import FAILURE_NAMES, ArticTask
 from .shells import ArticEnv, ArticVectorEnv
 
+CURVATURE_AHEAD_M = np.array([0.0, 10.0, 20.0, 40.0])  # observed curvature this far ahead of the preview point
 
 
 def brake_groups(task) -> list[np.ndarray]:
@@ -158,17 +159,16 @@ class BrakeBendTask(ArticTask):
         start = np.isnan(self.brake_t0) & (s_front >= self.ep["brake_at_m"])
         self.brake_t0[start] = t[start]
         braking = ~np.isnan(self.brake_t0)
-        self.pedal = np.where(braking, np.clip((t - np.nan_to_num(self.brake_t0)) / c["brake_ramp_s"], 0, 1), 0.0)
-        inputs = dyn.Inputs.zeros(p)
-        inputs.steer[:, self.steer_axles_tractor] = (delta + a[:, 0] * math.radians(c["steer_correction_max_deg"]))[:, None]
+        elapsed = t - np.where(braking, self.brake_t0, 0.0)  # (the value where not braking is unused)
+        self.pedal = np.where(braking, np.clip(elapsed / c["brake_ramp_s"], 0, 1), 0.0)
+        steer = np.zeros((self.N, self.A))
+        steer[:, self.steer_axles_tractor] = (delta + a[:, 0] * math.radians(c["steer_correction_max_deg"]))[:, None]
         drive, service = self.driver.speed(st, self.ep["speed"])
         mod = np.clip(1.0 + a[:, 1:], 0.0, 1.0)[:, self.group_of_axle]  # (N, A)
         trailer_ok = np.where(p.axle_unit[None, :] >= 1, self.ep["trailer_brakes"][:, None], 1.0)
         demand = self.pedal[:, None] * p.axle[:, :, A_TBMAX] * trailer_ok * mod
-        inputs.brake[:] = np.where(braking[:, None, None], demand[:, :, None], service)
-        inputs.drive[:] = np.where(braking, 0.0, drive)
         self.last_steer = delta
-        return inputs
+        return dyn.Inputs(steer, np.where(braking, 0.0, drive), np.where(braking[:, None, None], demand[:, :, None], service))
 
     def group_slip(self):
         slip = self.state.tyre[..., dyn.T_SLIP].mean(axis=2)  # (N, A)
@@ -177,7 +177,7 @@ class BrakeBendTask(ArticTask):
     def observe(self):
         st = self.state
         lat, herr, s = self.route_errors()
-        curv = self.routes.curvature_at(s[:, None] + np.array([0.0, 10.0, 20.0, 40.0])[None, :],
+        curv = self.routes.curvature_at(s[:, None] + CURVATURE_AHEAD_M[None, :],
                                          self.driver.last.index)
         art = dyn.articulation(st)
         art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
@@ -201,7 +201,7 @@ class BrakeBendTask(ArticTask):
         reward = (c["reward_speed"] * du - c["reward_lane"] * (info["lane_error_m"] / half) ** 2
                   - c["reward_articulation"] * (np.maximum(art - soft, 0.0) / soft) ** 2
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
-        info["failure"] = np.array(FAILURES, dtype=object)[fail]
+        info["failure"] = FAILURE_NAMES[fail]
         info["brake_level"] = self.pedal.copy()
         s_front = self.driver.last.s - self.driver.gains.preview_m
         info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], -1.0)  # -1 until stopped

@@ -41,7 +41,7 @@ import numpy as np
 from .. import dynamics as dyn
 from ..dynamics.params import A_TBMAX, G
 from ..roads import Route
-from .base import FAILURES, ArticTask
+from .base import FAILURE_NAMES, ArticTask
 from .shells import ArticEnv, ArticVectorEnv
 
 
@@ -94,12 +94,20 @@ class SplitBrakeTask(ArticTask):
         return ep
 
     def make_route(self, ep):
-        return self.default_route()
+        if not hasattr(self, "_route"):  # the same straight every episode: built once (routes are not mutated)
+            self._route = self.default_route()
+        return self._route
 
     def on_reset(self, idx):
         self.brake_t0[idx] = np.nan
         self.pedal[idx] = 0.0
         self.driver.steer(self.state, self.geo["axle"][:, 0])
+        # brake factor of every wheel: the episode's weak tractor wheel brakes ``imbalance`` less
+        self.factor = np.ones((self.N, self.A, 2))
+        w = self.ep["wheel"].astype(np.int64)
+        for k, (ax, sd) in enumerate(self.tractor_wheels):
+            m = w == k
+            self.factor[m, ax, sd] = 1.0 - self.ep["imbalance"][m]
 
     def reset_info(self, i):
         return {"speed_kmh": float(self.state.vel[i, 0, 0] * 3.6), "mu": float(self.ep["mu"][i]),
@@ -113,18 +121,13 @@ class SplitBrakeTask(ArticTask):
         self.brake_t0[start] = st.t[start]
         self.held[start] = st.steer[start, self.steer_axles_tractor[0]]
         braking = ~np.isnan(self.brake_t0)
-        self.pedal = np.where(braking, c["brake_level"] * np.clip((st.t - np.nan_to_num(self.brake_t0))
+        self.pedal = np.where(braking, c["brake_level"] * np.clip((st.t - np.where(braking, self.brake_t0, 0.0))
                                                                   / c["brake_ramp_s"], 0, 1), 0.0)
         steer = np.where(braking, self.held, delta) + a[:, 0] * math.radians(c["steer_correction_max_deg"])
         inputs = dyn.Inputs.zeros(p)
         inputs.steer[:, self.steer_axles_tractor] = steer[:, None]
-        factor = np.ones((self.N, self.A, 2))
-        w = self.ep["wheel"].astype(np.int64)
-        for k, (ax, sd) in enumerate(self.tractor_wheels):
-            m = w == k
-            factor[m, ax, sd] = 1.0 - self.ep["imbalance"][m]
         mod = np.clip(1.0 + a[:, 1:], 0.0, 1.0).reshape(self.N, self.A, 2)
-        demand = self.pedal[:, None, None] * p.axle[:, :, A_TBMAX][:, :, None] * factor * mod
+        demand = self.pedal[:, None, None] * p.axle[:, :, A_TBMAX][:, :, None] * self.factor * mod
         drive, service = self.driver.speed(st, self.ep["speed"])
         inputs.brake[:] = np.where(braking[:, None, None], demand, service)
         inputs.drive[:] = np.where(braking, 0.0, drive)
@@ -150,7 +153,7 @@ class SplitBrakeTask(ArticTask):
         reward = (c["reward_speed"] * du - c["reward_lane"] * (info["lane_error_m"] / half) ** 2
                   - np.where(braking, c["reward_time"], 0.0)
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
-        info["failure"] = np.array(FAILURES, dtype=object)[fail]
+        info["failure"] = FAILURE_NAMES[fail]
         s_front = self.driver.last.s - self.driver.gains.preview_m
         info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], -1.0)  # -1 until stopped
         return reward, (fail > 0) | success, success
