@@ -196,27 +196,44 @@ def body_point(state: State, cg: np.ndarray, unit: int, x_local, y_local=0.0) ->
     return np.stack([cg[:, unit, 0] + c * x_local - s * y_local, cg[:, unit, 1] + s * x_local + c * y_local], axis=-1)
 
 
-def _points_on_axis(cg, c, s, units, x_local) -> np.ndarray:
-    """World positions (N, K, 2) of points on the longitudinal axis of units ``units`` (K,) at body
-    x ``x_local`` (N, K): all points of one kind in a single vectorised pass."""
-    out = np.empty(x_local.shape + (2,))
-    np.multiply(c[:, units], x_local, out=out[..., 0])
-    np.multiply(s[:, units], x_local, out=out[..., 1])
-    out += cg[:, units]
-    return out
+@njit(cache=True)
+def _geometry_kernel(pos, c, s, unit, axle, coup, axle_unit, cg, front, rear, hitch, axles):
+    """Fills cg (N, U, 2) as ``unit_positions`` does, then the front and rear ends, hitch points and
+    axle centres on each unit's axis, x_world = cg + (cos, sin)(yaw) * x_body (same operations, one pass)."""
+    N, U = c.shape
+    C = coup.shape[1]
+    for n in range(N):
+        cg[n, 0, 0] = pos[n, 0]
+        cg[n, 0, 1] = pos[n, 1]
+        for j in range(U - 1):
+            hx = cg[n, j, 0] + c[n, j] * coup[n, j, C_XF]
+            hy = cg[n, j, 1] + s[n, j] * coup[n, j, C_XF]
+            cg[n, j + 1, 0] = hx - c[n, j + 1] * coup[n, j, C_XR]
+            cg[n, j + 1, 1] = hy - s[n, j + 1] * coup[n, j, C_XR]
+        for i in range(U):
+            for out, x in ((front, unit[n, i, U_XF]), (rear, unit[n, i, U_XR])):
+                out[n, i, 0] = c[n, i] * x + cg[n, i, 0]
+                out[n, i, 1] = s[n, i] * x + cg[n, i, 1]
+        for j in range(C):
+            x = coup[n, j, C_XF]
+            hitch[n, j, 0] = c[n, j] * x + cg[n, j, 0]
+            hitch[n, j, 1] = s[n, j] * x + cg[n, j, 1]
+        for a in range(axle_unit.shape[0]):
+            i = axle_unit[a]
+            x = axle[n, a, A_X]
+            axles[n, a, 0] = c[n, i] * x + cg[n, i, 0]
+            axles[n, a, 1] = s[n, i] * x + cg[n, i, 1]
 
 
 def geometry(state: State, params: Params) -> dict:
     """World positions (N, ..., 2) of CGs, front/rear ends, hitch points and axle centres."""
-    c, s = np.cos(state.yaw), np.sin(state.yaw)
-    cg = unit_positions(state, params, c, s)
-    U, C = params.n_units, params.n_couplings
-    units = np.arange(U)
-    front = _points_on_axis(cg, c, s, units, params.unit[:, :, U_XF])
-    rear = _points_on_axis(cg, c, s, units, params.unit[:, :, U_XR])
-    hitch = _points_on_axis(cg, c, s, units[:C], params.coup[:, :, C_XF])
-    axles = _points_on_axis(cg, c, s, params.axle_unit, params.axle[:, :, A_X])
-    return {"cg": cg, "front": front, "rear": rear, "hitch": hitch, "axle": axles}
+    N, U = state.yaw.shape
+    C, A = params.n_couplings, params.n_axles
+    geo = {"cg": np.empty((N, U, 2)), "front": np.empty((N, U, 2)), "rear": np.empty((N, U, 2)),
+           "hitch": np.empty((N, C, 2)), "axle": np.empty((N, A, 2))}
+    _geometry_kernel(np.ascontiguousarray(state.pos), np.cos(state.yaw), np.sin(state.yaw), params.unit, params.axle,
+                     params.coup, params.axle_unit, geo["cg"], geo["front"], geo["rear"], geo["hitch"], geo["axle"])
+    return geo
 
 
 def articulation(state: State) -> np.ndarray:
