@@ -431,14 +431,35 @@ class RouteBatch:
     def at(self, s: np.ndarray):
         """Position (N, 2) and heading (N,) at distance ``s`` (N,) along each route."""
         s = np.asarray(s, float)
-        N = s.shape[0]
         big = self.s[:, -1].max() - self.s[:, 0].min() + 1.0
-        flat = (self.s + big * np.arange(N)[:, None]).ravel()
-        q = np.clip(s, self.s[:, 0], self.s[:, -1]) + big * np.arange(N)
-        idx = np.clip(np.searchsorted(flat, q), 1, flat.size - 1)
-        i0 = idx - 1
-        s0, s1 = flat[i0], flat[idx]
-        w = np.clip((q - s0) / np.maximum(s1 - s0, 1e-12), 0, 1)
-        xy = self.xy.reshape(-1, 2)
-        hd = self.heading.ravel()
-        return xy[i0] + w[:, None] * (xy[idx] - xy[i0]), hd[i0] + w * (hd[idx] - hd[i0])
+        return _at_kernel(self.s, self.xy, self.heading, np.ascontiguousarray(s), float(big))
+
+
+@njit(cache=True, error_model="numpy")
+def _at_kernel(s, xy, hd, q_s, big):
+    """``RouteBatch.at``: linear interpolation in the routes laid end to end, row n shifted by n * big
+    (the arithmetic of a searchsorted over that flattened, shifted array, without building it: row n's
+    first sample interpolates from row n - 1's last, weight 1)."""
+    N, K = s.shape
+    xy_out = np.empty((N, 2))
+    hd_out = np.empty(N)
+    for n in range(N):
+        off = big * float(n)
+        q = min(max(q_s[n], s[n, 0]), s[n, K - 1]) + off
+        lo, hi = 0, K - 1  # first sample of row n at or beyond q (the last one always is)
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if s[n, mid] + off < q:
+                lo = mid + 1
+            else:
+                hi = mid
+        g = min(max(n * K + lo, 1), N * K - 1)
+        n0, j0 = divmod(g - 1, K)
+        n1, j1 = divmod(g, K)
+        s0 = s[n0, j0] + big * float(n0)
+        s1 = s[n1, j1] + big * float(n1)
+        w = min(max((q - s0) / max(s1 - s0, 1e-12), 0.0), 1.0)
+        for k in range(2):
+            xy_out[n, k] = xy[n0, j0, k] + w * (xy[n1, j1, k] - xy[n0, j0, k])
+        hd_out[n] = hd[n0, j0] + w * (hd[n1, j1] - hd[n0, j0])
+    return xy_out, hd_out

@@ -102,7 +102,6 @@ class LaneChangeTask(ArticTask):
             left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
             off[:, i - 1] = left * turn
         proj = self.driver.last
-        xy, _ = self.routes.at(proj.s)
         ahead = np.stack([self.routes.at(proj.s + d)[0] for d in (0.0, 10.0, 20.0, 40.0)], axis=1)
         c, s = np.cos(st.yaw[:, 0]), np.sin(st.yaw[:, 0])
         rel = ahead - geo["axle"][:, 0][:, None, :]
