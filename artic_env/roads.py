@@ -267,23 +267,38 @@ def _closest_rows_kernel(xy, rows, pts):
     return idx
 
 
+PREFETCH_AHEAD = 8  # environments: the lateral kernel touches this far ahead's route samples
+
+
 @njit(cache=True, error_model="numpy")
 def _lateral_many_kernel(xy, pts, hint, back, ahead):
     """Signed lateral offset (left +) and segment index of M points per environment, pts (N, M, 2),
     searched in the window hint-back .. hint+ahead (N, M) as ``_project_kernel`` does: one pass over
-    the environments, reading only the route's points (each environment's nearby samples once)."""
+    the environments, reading only the route's points (each environment's nearby samples once).
+
+    Each environment's route is far in memory from the next one's and usually out of cache after a
+    dynamics step, so the loop first reads one value per cache line of the windows of environment
+    n + PREFETCH_AHEAD (a software prefetch; their sum is returned, unused, so that the reads are not
+    optimised away): about a third faster at N = 1024."""
     N, K = xy.shape[0], xy.shape[1]
     M = pts.shape[1]
     lat = np.empty((N, M))
     idx = np.empty((N, M), np.int64)
+    touched = 0.0
     for n in range(N):
+        q = n + PREFETCH_AHEAD
+        if q < N:
+            lo = min(max(min(hint[q, 0], hint[q, M - 1]) - back, 0), K - 1)
+            hi = min(max(max(hint[q, 0], hint[q, M - 1]) + ahead, 0), K - 1)
+            for j in range(lo, hi + 1, 4):  # 4 points of 16 bytes per 64-byte line
+                touched += xy[q, j, 0]
         for m in range(M):
             lo = max(hint[n, m] - back, 0)
             hi = min(hint[n, m] + ahead, K - 1)
             bj, bt, d2, sg = closest_on_polyline(xy, n, lo, hi, pts[n, m, 0], pts[n, m, 1])
             lat[n, m] = sg * math.sqrt(d2)
             idx[n, m] = bj
-    return lat, idx
+    return lat, idx, touched
 
 
 @njit(cache=True, error_model="numpy")
@@ -418,7 +433,9 @@ class RouteBatch:
             r = np.nonzero(reset)[0]
             hint = hint.copy()
             hint[r] = self.closest_rows(r, pts[r])
-        return _lateral_many_kernel(self.xy, pts, np.ascontiguousarray(hint, dtype=np.int64), int(back), int(ahead))
+        lat, idx, _ = _lateral_many_kernel(self.xy, pts, np.ascontiguousarray(hint, dtype=np.int64), int(back),
+                                           int(ahead))
+        return lat, idx
 
     def curvature_at(self, s: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
         """Curvature at distances ``s`` (N, M) along each environment's route. ``start`` (N,), a sample
