@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
+from numba import njit
 
 from .params import (A_HT, A_R, A_X, C_XF, C_XR, C_Z, G, MODELS, SU_H, Params, U_XF, U_XR, build_params)
 from . import spatial, yawroll
@@ -151,12 +152,31 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
     return st
 
 
+@njit(cache=True)
+def _within(a, limit):
+    """Every entry of the 1-D array ``a`` finite with magnitude <= ``limit`` (no temporaries)."""
+    for k in range(a.size):
+        v = a[k]
+        if not (math.isfinite(v) and abs(v) <= limit):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _state_ok(pos, yaw, roll, vel, omega, fz, tyre, hitch):
+    """True when ``first_non_finite`` would find nothing (same tests, one pass, no allocation)."""
+    return (_within(pos, np.inf) and _within(yaw, np.inf) and _within(roll, np.inf) and _within(vel, 1e3)
+            and _within(omega, 1e4) and _within(fz, np.inf) and _within(tyre, np.inf) and _within(hitch, np.inf))
+
+
 def check_inputs(inputs: Inputs, params: Params) -> None:
     N, A = params.n_envs, params.n_axles
     for name, arr, shape in (("steer", inputs.steer, (N, A)), ("drive", inputs.drive, (N,)),
                              ("brake", inputs.brake, (N, A, 2))):
         if np.shape(arr) != shape:
             raise ValueError(f"inputs.{name} has shape {np.shape(arr)}, expected {shape}")
+        if isinstance(arr, np.ndarray) and arr.dtype == np.float64 and _within(arr.ravel(), np.inf):
+            continue
         ok = np.isfinite(arr)
         if not ok.all():
             idx = np.argwhere(~ok)[0]
@@ -219,6 +239,11 @@ def _update_lift(s: "SpatialState", axle_unit, dt: float) -> None:
 
 
 def check_finite(s: State, before: State | None = None) -> None:
+    spatial_ok = not isinstance(s, SpatialState) or (
+        np.isfinite(s.xyz).all() and np.abs(s.euler[:, :, :2]).max(initial=0.0) <= TIPPED_RAD)
+    if spatial_ok and _state_ok(s.pos.ravel(), s.yaw.ravel(), s.roll.ravel(), s.vel.ravel(), s.omega.ravel(),
+                                s.fz.ravel(), s.tyre.ravel(), s.hitch.ravel()):
+        return  # the common case; otherwise locate the first bad entry for the message
     n, q = yawroll.first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
     if isinstance(s, SpatialState):
         bad = (np.abs(s.euler[:, :, :2]) > TIPPED_RAD).any(axis=(1, 2)) | ~np.isfinite(s.xyz).all(axis=(1, 2))
@@ -238,23 +263,23 @@ def _rot(yaw):
     return np.cos(yaw), np.sin(yaw)
 
 
-def unit_positions(state: State, params: Params) -> np.ndarray:
-    """CG of every unit in the world frame, (N, U, 2), from the tractor's and the chain geometry (the spatial
-    model's own positions for a :class:`SpatialState`)."""
+def unit_positions(state: State, params: Params, cos_yaw=None, sin_yaw=None) -> np.ndarray:
+    """CG of every unit in the world frame, (N, U, 2), from the tractor's and the chain geometry
+    (``cos_yaw``, ``sin_yaw``: the cosines and sines of ``state.yaw`` if already at hand); the spatial
+    model's own positions for a :class:`SpatialState`."""
     if isinstance(state, SpatialState) and state.xyz is not None:
         return state.xyz[:, :, :2].copy()
     N, U = state.yaw.shape
+    c, s = (np.cos(state.yaw), np.sin(state.yaw)) if cos_yaw is None else (cos_yaw, sin_yaw)
     out = np.empty((N, U, 2))
     out[:, 0] = state.pos
     for j in range(U - 1):
-        c, s = _rot(state.yaw[:, j])
         xf = params.coup[:, j, C_XF]
-        hx = out[:, j, 0] + c * xf
-        hy = out[:, j, 1] + s * xf
-        c2, s2 = _rot(state.yaw[:, j + 1])
+        hx = out[:, j, 0] + c[:, j] * xf
+        hy = out[:, j, 1] + s[:, j] * xf
         xr = params.coup[:, j, C_XR]
-        out[:, j + 1, 0] = hx - c2 * xr
-        out[:, j + 1, 1] = hy - s2 * xr
+        out[:, j + 1, 0] = hx - c[:, j + 1] * xr
+        out[:, j + 1, 1] = hy - s[:, j + 1] * xr
     return out
 
 
@@ -263,16 +288,49 @@ def body_point(state: State, cg: np.ndarray, unit: int, x_local, y_local=0.0) ->
     return np.stack([cg[:, unit, 0] + c * x_local - s * y_local, cg[:, unit, 1] + s * x_local + c * y_local], axis=-1)
 
 
+@njit(cache=True)
+def _geometry_kernel(pos, c, s, unit, axle, coup, axle_unit, cg, front, rear, hitch, axles, cg_given):
+    """Fills cg (N, U, 2) as ``unit_positions`` does (unless ``cg_given``: the spatial model's positions are
+    already in it), then the front and rear ends, hitch points and axle centres on each unit's axis,
+    x_world = cg + (cos, sin)(yaw) * x_body (same operations, one pass)."""
+    N, U = c.shape
+    C = coup.shape[1]
+    for n in range(N):
+        if not cg_given:
+            cg[n, 0, 0] = pos[n, 0]
+            cg[n, 0, 1] = pos[n, 1]
+        for j in range(U - 1 if not cg_given else 0):
+            hx = cg[n, j, 0] + c[n, j] * coup[n, j, C_XF]
+            hy = cg[n, j, 1] + s[n, j] * coup[n, j, C_XF]
+            cg[n, j + 1, 0] = hx - c[n, j + 1] * coup[n, j, C_XR]
+            cg[n, j + 1, 1] = hy - s[n, j + 1] * coup[n, j, C_XR]
+        for i in range(U):
+            for out, x in ((front, unit[n, i, U_XF]), (rear, unit[n, i, U_XR])):
+                out[n, i, 0] = c[n, i] * x + cg[n, i, 0]
+                out[n, i, 1] = s[n, i] * x + cg[n, i, 1]
+        for j in range(C):
+            x = coup[n, j, C_XF]
+            hitch[n, j, 0] = c[n, j] * x + cg[n, j, 0]
+            hitch[n, j, 1] = s[n, j] * x + cg[n, j, 1]
+        for a in range(axle_unit.shape[0]):
+            i = axle_unit[a]
+            x = axle[n, a, A_X]
+            axles[n, a, 0] = c[n, i] * x + cg[n, i, 0]
+            axles[n, a, 1] = s[n, i] * x + cg[n, i, 1]
+
+
 def geometry(state: State, params: Params) -> dict:
     """World positions (N, ..., 2) of CGs, front/rear ends, hitch points and axle centres."""
-    cg = unit_positions(state, params)
-    U, C, A = params.n_units, params.n_couplings, params.n_axles
-    front = np.stack([body_point(state, cg, i, params.unit[:, i, U_XF]) for i in range(U)], axis=1)
-    rear = np.stack([body_point(state, cg, i, params.unit[:, i, U_XR]) for i in range(U)], axis=1)
-    hitch = (np.stack([body_point(state, cg, j, params.coup[:, j, C_XF]) for j in range(C)], axis=1)
-             if C else np.zeros((state.n_envs, 0, 2)))
-    axles = np.stack([body_point(state, cg, params.axle_unit[a], params.axle[:, a, A_X]) for a in range(A)], axis=1)
-    return {"cg": cg, "front": front, "rear": rear, "hitch": hitch, "axle": axles}
+    N, U = state.yaw.shape
+    C, A = params.n_couplings, params.n_axles
+    spatial_cg = isinstance(state, SpatialState) and state.xyz is not None
+    geo = {"cg": np.ascontiguousarray(state.xyz[:, :, :2]) if spatial_cg else np.empty((N, U, 2)),
+           "front": np.empty((N, U, 2)), "rear": np.empty((N, U, 2)),
+           "hitch": np.empty((N, C, 2)), "axle": np.empty((N, A, 2))}
+    _geometry_kernel(np.ascontiguousarray(state.pos), np.cos(state.yaw), np.sin(state.yaw), params.unit, params.axle,
+                     params.coup, params.axle_unit, geo["cg"], geo["front"], geo["rear"], geo["hitch"], geo["axle"],
+                     spatial_cg)
+    return geo
 
 
 def articulation(state: State) -> np.ndarray:

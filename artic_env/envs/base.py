@@ -23,12 +23,13 @@ import yaml
 from .. import dynamics as dyn
 from ..control.driver import Driver, DriverGains
 from ..dynamics.params import A_SMAX, A_X, Params, build_params
-from ..metrics import PathHistory, jackknife_flags, ltr, rollover_flags
+from ..metrics import PathHistory, ltr, rollover_flags
 from ..roads import Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
 FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover")
+FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
 
 
 def load_env_config(env_id: str) -> dict:
@@ -183,9 +184,9 @@ class ArticTask:
             self.state.assign(int(i), si)
         self.driver.mass = self.params.total_mass()
         self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
-        self.driver.reset(self.state, mask)
         geo = dyn.geometry(self.state, self.params)
         self.geo = geo
+        self.driver.reset(self.state, mask, front_axle=geo["axle"][:, 0])
         self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
         self.steps[idx] = 0
         self.max_art[idx] = 0.0
@@ -245,17 +246,18 @@ class ArticTask:
         self.trail.append(self._lead_point(geo))
         self.geo = geo
         art = np.degrees(dyn.articulation(st))
+        abs_art = np.abs(art)
         off = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
             left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
             off[:, i - 1] = left * turn
-        self.max_art = np.maximum(self.max_art, np.abs(art))
+        self.max_art = np.maximum(self.max_art, abs_art)
         self.max_off = np.maximum(self.max_off, np.abs(off))
         proj = self.driver.last
         return {
             "articulation_deg": art,
             "offtracking_m": off,
-            "jackknife": jackknife_flags(st, self.cfg["jackknife_deg"]).any(axis=1) if self.C else np.zeros(self.N, bool),
+            "jackknife": (abs_art > self.cfg["jackknife_deg"]).any(axis=1) if self.C else np.zeros(self.N, bool),
             "rollover": rollover_flags(st, p).any(axis=1),
             "lane_error_m": proj.lateral.copy() if proj is not None else np.zeros(self.N),
             "speed_kmh": st.vel[:, 0, 0] * 3.6,
@@ -286,13 +288,9 @@ class ArticTask:
     def unit_lane_errors(self) -> np.ndarray:
         """Lateral offset from the route (N, 2U): every unit's CG and rear end (windowed search)."""
         geo = self.geo
-        out = np.zeros((self.N, 2 * self.U))
-        if not hasattr(self, "_lane_hints"):
-            self._lane_hints = {}
-        for i in range(self.U):
-            for k, pt in enumerate((geo["cg"][:, i], geo["rear"][:, i])):
-                key = (i, k)
-                pr = self.routes.project_tracked(pt, self._lane_hints.get(key), self._reset_flags)
-                self._lane_hints[key] = pr.index
-                out[:, 2 * i + k] = pr.lateral
-        return out
+        pts = np.empty((self.N, 2 * self.U, 2))
+        pts[:, 0::2] = geo["cg"]
+        pts[:, 1::2] = geo["rear"]
+        lateral, self._lane_hints = self.routes.lateral_many(pts, getattr(self, "_lane_hints", None),
+                                                             self._reset_flags)
+        return lateral

@@ -88,7 +88,7 @@ class LaneChangeTask(ArticTask):
     def on_reset(self, idx):
         self.peak[idx] = 0.0
         self.failed[idx] = False
-        self.driver.steer(self.state)
+        self.driver.steer(self.state, self.geo["axle"][:, 0])
 
     def apply_action(self, a):
         delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
@@ -101,13 +101,12 @@ class LaneChangeTask(ArticTask):
 
     def observe(self):
         st = self.state
-        geo = dyn.geometry(st, self.params)
+        geo = self.geo  # geometry of the current state (set by every step and reset)
         off = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
             left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
             off[:, i - 1] = left * turn
         proj = self.driver.last
-        xy, _ = self.routes.at(proj.s)
         ahead = np.stack([self.routes.at(proj.s + d)[0] for d in (0.0, 10.0, 20.0, 40.0)], axis=1)
         c, s = np.cos(st.yaw[:, 0]), np.sin(st.yaw[:, 0])
         rel = ahead - geo["axle"][:, 0][:, None, :]

@@ -116,7 +116,7 @@ class TrailerSteerTask(ArticTask):
 
     def on_reset(self, idx):
         self.failed[idx] = False
-        self.driver.steer(self.state)
+        self.driver.steer(self.state, self.geo["axle"][:, 0])
 
     def apply_action(self, a):
         delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
@@ -128,7 +128,7 @@ class TrailerSteerTask(ArticTask):
 
     def observe(self):
         st = self.state
-        geo = dyn.geometry(st, self.params)
+        geo = self.geo  # geometry of the current state (set by every step and reset)
         off = np.zeros((self.N, self.U - 1))
         hd = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
@@ -137,7 +137,7 @@ class TrailerSteerTask(ArticTask):
             hd[:, i - 1] = (heading - st.yaw[:, i] + np.pi) % (2 * np.pi) - np.pi
         proj = self.driver.last
         s_front = proj.s - self.driver.gains.preview_m
-        curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :])
+        curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :], proj.index)
         art = dyn.articulation(st)
         art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
         return np.concatenate([st.vel[:, 0, :1] / 5.0, st.vel[:, 0, 2:3] / 0.5, art / 0.5, art_rate / 0.5, off,
