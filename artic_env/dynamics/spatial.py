@@ -42,7 +42,7 @@ which is the same moment on the body as the lateral force acting at the roll cen
 only the rest. With the car-trailer's roll centres at ground level the model is exactly seed 000's.
 
 Tyres, wheel spin, brakes and steering are those of the yaw-roll core: the same backward-Euler wheel
-update (:func:`artic_env.dynamics.yawroll._wheel_implicit`), tyre models of :mod:`artic_env.tyres`
+update (:func:`artic_env.dynamics.yawroll._wheel_update`), tyre models of :mod:`artic_env.tyres`
 (linear, seed 000; or the combined-slip brush model), per-axle Ackermann geometry, steer rate limits.
 The slip velocities are those of the wheel centre in the ground plane, along and across the wheel's
 heading.
@@ -88,7 +88,7 @@ from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_SMAX
                      C_KROLL, C_SVERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE, M_MAXDRIVE, M_MAXPOWER, M_VLOW,
                      SU_H, SW_B, SW_F0, SW_K, SW_ZS, U_M)
 from .yawroll import (NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, _drive_torque, _solve_inplace,
-                      _wheel_implicit, _wheel_steer)
+                      _wheel_steer, _wheel_update)
 
 _MIN_EZZ = 0.2  # a body tilted beyond ~78 deg has its wheels off the ground (the model ends there)
 
@@ -446,12 +446,10 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                 for s in range(2):
                     uw = kin[a, s, 4]
                     vw = kin[a, s, 5]
-                    sx, sy = wheel_slips(uw, vw, omega[n, a, s], R_, vlow)
-                    fx0, fy0 = tyre_force(model, sx, sy, fzc[a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA])
                     tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
-                    om_new, fxn, fyn = _wheel_implicit(
+                    om_new, fxn, fyn = _wheel_update(
                         omega[n, a, s], _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[n, a, s]), tb,
-                        fx0, fy0, uw, vw, R_, Iw, h, fzc[a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA], vlow, model)
+                        uw, vw, R_, Iw, h, fzc[a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA], vlow, model)
                     omega[n, a, s] = om_new
                     fx[a, s] = fxn
                     fy[a, s] = fyn
