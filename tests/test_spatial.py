@@ -274,7 +274,8 @@ def test_spatial_model_needs_suspension_data():
         dyn.build_params(v, model="spatial")
 
 
-@pytest.mark.parametrize("env_id", ["ArticBrakeBend-v0", "ArticTrailerSteer-v0"])
+@pytest.mark.parametrize("env_id", ["ArticBrakeBend-v0", "ArticTrailerSteer-v0", "ArticSplitBrake-v0",
+                                    "ArticLaneChange-v0"])
 def test_envs_run_the_spatial_model(env_id):
     from gymnasium.utils.env_checker import check_env
     env = gym.make(env_id, model="spatial")
