@@ -1,5 +1,9 @@
-"""Command line: ``artic list`` and ``artic simulate SCENARIO [--vehicle V] [--set K=V]... [--csv P]
-[--summary P] [--plot P]``."""
+"""Command line ``artic``:
+
+- ``artic list``: scenarios, vehicles, environments and controllers;
+- ``artic simulate SCENARIO [--vehicle V] [--set K=V]... [--csv P] [--summary P] [--plot P]``;
+- ``artic train ENV_ID [--algo ppo|sac] ...`` and ``artic evaluate ENV_ID --controller C ... [--set K=V]``.
+"""
 from __future__ import annotations
 
 import argparse
@@ -102,7 +106,7 @@ def cmd_evaluate(args) -> int:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="artic", description="Articulated-vehicle dynamics and RL environments")
     sub = ap.add_subparsers(dest="cmd", required=True)
-    p = sub.add_parser("list", help="list the built-in scenarios and vehicles")
+    p = sub.add_parser("list", help="list the built-in scenarios, vehicles, environments and controllers")
     p.set_defaults(func=cmd_list)
     p = sub.add_parser("simulate", help="run a scenario and write CSV, summary JSON and plot")
     p.add_argument("scenario", help="scenario name (configs/scenarios/) or YAML path")
@@ -118,10 +122,11 @@ def main(argv=None) -> int:
     p.add_argument("env_id")
     p.add_argument("--algo", choices=("ppo", "sac"), default="ppo")
     p.add_argument("--config", help="hyperparameter YAML (default configs/agents/ALGO.yaml)")
-    p.add_argument("--timesteps", type=int)
+    p.add_argument("--timesteps", type=int, help="training steps (default from the config; with --resume, additional)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", help="run folder (default runs/ENV_ALGO_sSEED_TIME)")
-    p.add_argument("--resume", help="continue the run in this folder (model.zip and vecnormalize.pkl)")
+    p.add_argument("--out", help="run folder (default runs/ENV_ALGO_sSEED_TIME in the repository)")
+    p.add_argument("--resume", help="start from the model.zip and vecnormalize.pkl in this run folder (the new run goes to --out; "
+                        "--timesteps then counts additional steps)")
     p.add_argument("--max-minutes", type=float, help="stop after this much wall time")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)

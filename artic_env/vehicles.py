@@ -108,7 +108,7 @@ class Unit:
 class Coupling:
     """Coupling j joins unit j (leading) and unit j + 1 (trailing)."""
 
-    kind: str  # fifth-wheel (carries load, couples roll), drawbar or ball (neither)
+    kind: str  # fifth-wheel (carries load, couples roll), ball (carries load) or drawbar (neither)
     front_x_m: float  # on the leading unit, from its CG
     rear_x_m: float  # on the trailing unit, from its CG
     height_m: float

@@ -91,7 +91,7 @@ def test_tyre_forces_stay_inside_friction_circle():
     assert worst > 0.99  # the locked wheels really are at the limit
 
 
-@pytest.mark.parametrize("mu", [0.3, 0.8])
+@pytest.mark.parametrize("mu", [0.3, 0.5, 0.8])
 def test_all_wheels_locked_decelerate_at_mu_g(mu):
     p = build_params(load_vehicle("tractor-semitrailer"), mu=mu)
     s = initial_state(p, speed=25.0)
@@ -144,7 +144,7 @@ def test_symmetric_straight_run_does_not_drift():
 # linear handling: single-track yaw-rate gain
 # ---------------------------------------------------------------------------------------------
 def test_tractor_yaw_rate_gain_matches_single_track_model():
-    """r/delta = u / (L + K_us u^2), K_us = m_f/C_f - m_r/C_r (REFERENCES.md), within 2 %."""
+    """r/delta = u / (L + K_us u^2), K_us = m_f/C_f - m_r/C_r (docs/references.md), within 2 %."""
     v = tractor_only()
     steer_ax, drive_ax = v.units[0].axles
     tyre_f, tyre_r = v.tyres[steer_ax.tyre], v.tyres[drive_ax.tyre]

@@ -11,7 +11,7 @@ from conftest import single_axle_semitrailer
 
 
 def kinematic_offtracking(v, R_front):
-    """REFERENCES.md: R_rear = sqrt(R_f^2 - L1^2), R_hitch = sqrt(R_rear^2 + c^2), trailer axle on
+    """docs/references.md: R_rear = sqrt(R_f^2 - L1^2), R_hitch = sqrt(R_rear^2 + c^2), trailer axle on
     sqrt(R_hitch^2 - L2^2); the rear end, (L_e - L2) behind the axle, on sqrt(R_t^2 + (L_e - L2)^2).
     Off-tracking of the rear end from the hitch path: R_hitch - R_end. Axle groups at their centre."""
     tr, st = v.units

@@ -36,7 +36,7 @@ def test_locked_wheel_loses_lateral_force():
 
 
 def test_brush_equals_dugoff_reference_form(rng):
-    """REFERENCES.md: lambda = mu Fz (1 - s) / (2 sqrt((Cs s)^2 + (Ca tan a)^2)), f = lambda (2 - lambda)
+    """docs/references.md: lambda = mu Fz (1 - s) / (2 sqrt((Cs s)^2 + (Ca tan a)^2)), f = lambda (2 - lambda)
     below 1, Fx = Cs s/(1 - s) f, Fy = Ca tan(a)/(1 - s) f, with braking slip s = 1 - omega R / u."""
     n = 2000
     u = rng.uniform(2, 30, n)

@@ -70,8 +70,8 @@ Integration and drift
 Semi-implicit Euler with substeps (velocities, then angles and positions from the new velocities).
 After each substep the trailing units are moved back onto their joints, front to back: position by the
 gap between the two joint points, CG velocity by the difference of the joint points' velocities (for a
-drawbar the horizontal components only: its eye rides up and down against the hitch as the dolly
-pitches). The correction goes to the trailing unit alone rather than mass-weighted, a simplification
+drawbar both in the horizontal components only, and the reported gap is horizontal: its eye rides up
+and down against the hitch as the dolly pitches). The correction goes to the trailing unit alone rather than mass-weighted, a simplification
 that is harmless at the size of the gaps. The
 largest gap removed in a step is reported (``SpatialState.drift``): it is the integrator's constraint
 error, O(h^2) per substep, and the tests bound it.

@@ -10,7 +10,7 @@ the trailer, locking the steer axle ploughs it out of the lane. The agent is a s
 it corrects the driver's steering and modulates the brakes of each axle group.
 
 ## Action space
-``Box(-1, 1, (3 + U - 2,))`` for U units (4 for the tractor-semitrailer):
+``Box(-1, 1, (U + 2,))`` for U units (4 for the tractor-semitrailer):
 
 | index | meaning | scaling |
 |---|---|---|
@@ -31,9 +31,9 @@ infinite actions raise ValueError.
 | 2 .. U+1 | yaw rate of each unit | / 0.5 rad/s |
 | then C | articulation angle of each coupling | / 0.5 rad |
 | then C | articulation rate of each coupling | / 0.5 rad/s |
-| then G | mean wheel slip of each brake group, (omega R - u)/max(u, 1 m/s) | as is (-1 locked) |
+| then G | mean wheel slip of each brake group, (omega R - u)/max(u, 0.5 m/s) | as is (-1 locked) |
 | then 2 | lateral error (left +) and heading error of the driver's preview point to the lane | / half width, / 0.2 rad |
-| then 4 | route curvature 0, 10, 20, 40 m ahead | x 100 m |
+| then 4 | route curvature 0, 10, 20, 40 m ahead of the driver's preview point | x 100 m |
 | then 2 | driver's brake demand (0..1) and steer angle | as is, / 0.2 rad |
 | then 2 | tractor longitudinal and lateral acceleration | / g |
 

@@ -15,11 +15,13 @@ vehicle ``a-double``.
 ``Box(-10, 10, (n,), float32)``: tractor speed (/ 25 m/s), each unit's yaw rate (/ 0.5 rad/s) and lateral
 acceleration (/ g), articulation angles and rates (/ 0.5), off-tracking of each trailing unit's rear
 end from the fifth-wheel path (/ 1 m), the steer angles of the steered axles (/ limit), the route's
-lateral offset 0, 10, 20, 40 m ahead relative to the tractor (/ 4 m).
+lateral offset 0, 10, 20, 40 m ahead of the driver's preview point (``driver_preview_m``), relative to the
+tractor's front axle in its heading frame (/ 4 m).
 
 ## Rewards
 Per step: - ``reward_offtracking`` x sum of squared off-tracking - ``reward_amplification`` x (max(0,
-|a_y| rearmost - peak |a_y| tractor so far) / g)^2 - ``reward_effort`` x mean squared action;
+|a_y| rearmost - peak |a_y| tractor so far) / g)^2 - ``reward_effort`` x the mean squared trailer steer angle
+(relative to its limit);
 ``reward_failure`` on jack-knife or rollover.
 
 ## Episode end

@@ -26,7 +26,7 @@ Works for ``tractor-semitrailer`` (default), ``b-double``, ``a-double`` and ``a-
 
 ## Rewards
 Per step: minus ``reward_offtracking`` x the sum over trailing units of |off-tracking| (m), minus
-``reward_effort`` x the mean squared action; ``reward_failure`` on jack-knife or rollover.
+``reward_effort`` x the mean squared trailer steer angle (relative to its limit); ``reward_failure`` on jack-knife or rollover.
 
 ## Starting state
 In line on a straight approach at the episode speed.

@@ -1,6 +1,6 @@
 name: circle
 description: Steady circular driving; the vehicle settles onto the circle (ISO 14792 style when radius_m = 100).
-source: REFERENCES.md (kinematic off-tracking formula; ISO 14792 steady-state circular test)
+source: docs/references.md (kinematic off-tracking formula; ISO 14792 steady-state circular test)
 params:
   radius_m: 50.0        # radius of the front axle centre's path
   sweep_deg: 1080.0     # how far round the circle the route goes

@@ -13,8 +13,8 @@ source: |
   Yaw inertias: tractor from gaprez/VehiclePlatooningwithLateralControl truck_trailer_model.m
   (I1 = 52161 kg m^2 at m1 = 9053 kg) scaled by mass; trailer as a uniform 13.6 x 2.55 m box
   (m (L^2 + W^2)/12 = 30000 x 15.9). Heights, roll stiffnesses and damping: typical values for this
-  class (laden trailer CG 1.9 m gives a static rollover threshold near 0.4 g, cf. REFERENCES.md).
-  Tyres: cornering stiffness normalised by load (REFERENCES.md: about 7.4 per rad at light load,
+  class (laden trailer CG 1.9 m gives a static rollover threshold near 0.4 g, cf. docs/references.md).
+  Tyres: cornering stiffness normalised by load (docs/references.md: about 7.4 per rad at light load,
   lower at full load): 5.5 per rad steer, 6.5 per rad drive and trailer; longitudinal 8 per unit slip.
 max_drive_torque_Nm: 40000
 max_drive_power_W: 330000   # engine power at the driven wheels: bounds wheel spin (T <= P / omega)
