@@ -138,7 +138,7 @@ def _joint_point(cp, su, j, leading):
 
 
 @njit(cache=True, error_model="numpy")
-def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fxp, fyp, kin, fzq, fz):
+def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, cw, snw, fxp, fyp, kin, fzq, fz):
     """Per wheel side: contact point (x, y), heading (hx, hy), slip velocities (uw, vw), and the normal load:
     the strut's share plus the axle's link load transfer (F_lat h_rc / T, from the previous substep's
     lateral tyre forces across the unit's heading). kin[a, s] = [px, py, hx, hy, uw, vw]; fzq may be
@@ -166,8 +166,8 @@ def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fxp, fyp, kin, fzq,
             az_ += xyz[i, 2]
             c0, c1, c2 = _cross(p, q, r, sx, sy, sz)
             vax, vay, vaz = _mv(R, u + c0, v + c1, w + c2)  # attachment velocity (world)
-            cd = math.cos(dw[a, s])
-            sd = math.sin(dw[a, s])
+            cd = cw[a, s]  # cos and sin of the wheel's steer angle
+            sd = snw[a, s]
             hx = R[0, 0] * cd + R[0, 1] * sd
             hy = R[1, 0] * cd + R[1, 1] * sd
             hn = math.sqrt(hx * hx + hy * hy)
@@ -439,7 +439,7 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                     dmax = ax[a, A_SRATE] * h
                     steer[n, a] += min(max(cmd - steer[n, a], -dmax), dmax)
             _wheel_steer(steer[n], ax, A, dw, cw, sw)
-            _wheel_kinematics(xyz[n], w6[n], Rm, ax, sp, axle_unit, A, dw, fx, fy, kin, fzq, fzc)
+            _wheel_kinematics(xyz[n], w6[n], Rm, ax, sp, axle_unit, A, cw, sw, fx, fy, kin, fzq, fzc)
             for a in range(A):
                 R_ = ax[a, A_R]
                 Iw = ax[a, A_IW]
@@ -563,7 +563,7 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
     fz = np.zeros((A, 2))
     vlow = ms[M_VLOW]
     for _ in range(3):
-        _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, dw, fx, fy, kin, fzq, fz)
+        _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, cw, swh, fx, fy, kin, fzq, fz)
         for a in range(A):
             for s in range(2):
                 sx, sy = wheel_slips(kin[a, s, 4], kin[a, s, 5], omega[a, s], ax[a, A_R], vlow)
