@@ -19,7 +19,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import njit
 
-from .params import (A_HT, A_R, A_X, C_XF, C_XR, C_Z, G, MODELS, SU_H, Params, U_XF, U_XR, build_params)
+from .params import (A_R, A_X, C_XF, C_XR, G, MODELS, SU_H, Params, U_XF, U_XR, build_params)
 from . import spatial, yawroll
 from .yawroll import NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP
 

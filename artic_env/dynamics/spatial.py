@@ -84,10 +84,10 @@ import numpy as np
 from numba import njit
 
 from ..tyres import tyre_force, wheel_slips
-from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_SMAX, A_SRATE, A_TBMAX, A_X,
+from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_SMAX, A_SRATE, A_TBMAX, A_X,
                      C_KROLL, C_SVERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE, M_MAXDRIVE, M_MAXPOWER, M_VLOW,
                      SU_H, SW_B, SW_F0, SW_K, SW_ZS, U_M)
-from .yawroll import (NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, _drive_torque, _solve_inplace,
+from .yawroll import (T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, _drive_torque, _solve_inplace,
                       _wheel_steer, _wheel_update)
 
 _MIN_EZZ = 0.2  # a body tilted beyond ~78 deg has its wheels off the ground (the model ends there)
