@@ -10,28 +10,14 @@ change in the machine's speed during the run affects both.
 from __future__ import annotations
 
 import argparse
-import time
 
-import numpy as np
-
-from artic_env.dynamics import DEFAULT_DT, DEFAULT_SUBSTEPS, Inputs, build_params, initial_state, step
-from artic_env.vehicles import load_vehicle
+import step_throughput  # same folder
+from artic_env.dynamics import DEFAULT_DT, DEFAULT_SUBSTEPS
 
 
 def throughput(vehicle: str, n: int, model: str, seconds: float) -> float:
-    p = build_params(load_vehicle(vehicle), n, model=model)
-    s = initial_state(p, speed=20.0)
-    i = Inputs.zeros(p)
-    i.steer[:, 0] = np.radians(1.0)
-    i.brake[:] = 100.0 if vehicle == "car-trailer" else 500.0
-    s = step(s, i, p)  # compile / warm up
-    reps, elapsed = 0, 0.0
-    t0 = time.perf_counter()
-    while elapsed < seconds:
-        s = step(s, i, p, DEFAULT_DT, DEFAULT_SUBSTEPS)
-        reps += 1
-        elapsed = time.perf_counter() - t0
-    return n * reps / elapsed
+    return step_throughput.throughput(vehicle, n, seconds, model=model,
+                                      brake_Nm=100.0 if vehicle == "car-trailer" else 500.0)
 
 
 def main() -> None:

@@ -17,12 +17,12 @@ from artic_env.dynamics import DEFAULT_DT, DEFAULT_SUBSTEPS, Inputs, build_param
 from artic_env.vehicles import load_vehicle
 
 
-def throughput(vehicle: str, n: int, seconds: float) -> float:
-    p = build_params(load_vehicle(vehicle), n)
+def throughput(vehicle: str, n: int, seconds: float, model: str = "yaw-roll", brake_Nm: float = 500.0) -> float:
+    p = build_params(load_vehicle(vehicle), n, model=model)
     s = initial_state(p, speed=20.0)
     i = Inputs.zeros(p)
     i.steer[:, 0] = np.radians(1.0)
-    i.brake[:] = 500.0
+    i.brake[:] = brake_Nm
     s = step(s, i, p)  # compile / warm up
     reps, elapsed = 0, 0.0
     t0 = time.perf_counter()

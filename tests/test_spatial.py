@@ -31,6 +31,17 @@ def run_steps(s, inp, p, n, **kw):
     return s
 
 
+def steady_turns(vehicle, steer_deg, steps, mu=0.7, speed=15.0):
+    """The same fixed-steer run with both models: {model: final state}."""
+    out = {}
+    for model in dyn.MODELS:
+        p = dyn.build_params(vehicle, mu=mu, model=model)
+        inp = dyn.Inputs.zeros(p)
+        inp.steer[0, 0] = math.radians(steer_deg)
+        out[model] = run_steps(dyn.initial_state(p, speed=speed), inp, p, steps)
+    return out
+
+
 def test_static_wheel_loads_match_table_i_hand_calculation():
     p = dyn.build_params(load_vehicle("car-trailer"), mu=0.7, model="spatial")
     f0 = p.swheel[0, :, :, SW_F0].sum(axis=1)  # per axle
@@ -70,14 +81,7 @@ def test_dropped_car_bounces_at_the_suspension_frequency_and_settles_at_its_weig
 
 
 def test_steady_turn_matches_the_yaw_roll_model_and_the_roll_formula():
-    car = car_only()
-    out = {}
-    for model in dyn.MODELS:
-        p = dyn.build_params(car, mu=0.7, model=model)
-        inp = dyn.Inputs.zeros(p)
-        inp.steer[0, 0] = math.radians(1.5)
-        s = run_steps(dyn.initial_state(p, speed=15.0), inp, p, 160)
-        out[model] = s
+    out = steady_turns(car_only(), 1.5, 160)
     sp, yr = out["spatial"], out["yaw-roll"]
     assert sp.vel[0, 0, 2] == pytest.approx(yr.vel[0, 0, 2], rel=0.01)  # yaw rate
     assert sp.acc[0, 0, 1] == pytest.approx(yr.acc[0, 0, 1], rel=0.01)  # lateral acceleration
@@ -95,13 +99,7 @@ def test_steady_turn_roll_equals_the_yaw_roll_model_with_the_same_roll_axis():
     d = vehicle_dict("car-trailer")
     for u in d["units"]:
         u["roll_centre_height_m"] = R_W
-    v = vehicle_from_dict(d, "car-trailer-rc")
-    res = {}
-    for model in dyn.MODELS:
-        p = dyn.build_params(v, mu=0.7, model=model)
-        inp = dyn.Inputs.zeros(p)
-        inp.steer[0, 0] = math.radians(1.5)
-        res[model] = run_steps(dyn.initial_state(p, speed=15.0), inp, p, 160)
+    res = steady_turns(vehicle_from_dict(d, "car-trailer-rc"), 1.5, 160)
     sp, yr = res["spatial"], res["yaw-roll"]
     np.testing.assert_allclose(sp.vel[0, :, 2], yr.vel[0, :, 2], rtol=0.005)
     np.testing.assert_allclose(sp.acc[0, :, 1], yr.acc[0, :, 1], rtol=0.005)
@@ -117,12 +115,7 @@ def test_truck_steady_turn_load_transfer_matches_the_yaw_roll_model():
     F_y h_rc / T share of the load transfer and its body holds the unsprung mass at wheel-centre height, so
     per-axle load transfer and roll agree with the yaw-roll model; the loads sum to the weight."""
     v = load_vehicle("tractor-semitrailer")
-    res = {}
-    for model in dyn.MODELS:
-        p = dyn.build_params(v, mu=0.8, model=model)
-        inp = dyn.Inputs.zeros(p)
-        inp.steer[0, 0] = math.radians(1.0)
-        res[model] = run_steps(dyn.initial_state(p, speed=15.0), inp, p, 200)
+    res = steady_turns(v, 1.0, 200, mu=0.8)
     sp, yr = res["spatial"], res["yaw-roll"]
     dsp = sp.fz[0, :, 1] - sp.fz[0, :, 0]
     dyr = yr.fz[0, :, 1] - yr.fz[0, :, 0]

@@ -357,6 +357,13 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
 
 
 @njit(cache=True, error_model="numpy")
+def _workspace(U, C):
+    """Scratch arrays of :func:`_accelerations`: f, a0, acc (U, 6), e (U, C, 3, 6), S, b, lambda."""
+    return (np.zeros((U, 6)), np.zeros((U, 6)), np.zeros((U, 6)), np.zeros((U, max(C, 1), 3, 6)),
+            np.zeros((max(3 * C, 1), max(3 * C, 1))), np.zeros(max(3 * C, 1)), np.zeros((max(C, 1), 3)))
+
+
+@njit(cache=True, error_model="numpy")
 def _project(xyz, w6, Rm, cp, sunit, C):
     """Move the trailing units back onto their joints (position and CG velocity), front to back; returns
     the largest position gap removed."""
@@ -409,13 +416,7 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
     fy = np.zeros((A, 2))
     fzq = np.zeros((A, 2))
     fzc = np.zeros((A, 2))
-    f = np.zeros((U, 6))
-    a0 = np.zeros((U, 6))
-    acc = np.zeros((U, 6))
-    e = np.zeros((U, max(C, 1), 3, 6))
-    S = np.zeros((max(3 * C, 1), max(3 * C, 1)))
-    b = np.zeros(max(3 * C, 1))
-    lam = np.zeros((max(C, 1), 3))
+    f, a0, acc, e, S, b, lam = _workspace(U, C)
     for n in range(N):
         un = unit[n]
         ax = axle[n]
@@ -568,13 +569,7 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
             for s in range(2):
                 sx, sy = wheel_slips(kin[a, s, 4], kin[a, s, 5], omega[a, s], ax[a, A_R], vlow)
                 fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[a, s], mu[a, s], ax[a, A_CS], ax[a, A_CA])
-    f = np.zeros((U, 6))
-    a0 = np.zeros((U, 6))
-    acc = np.zeros((U, 6))
-    e = np.zeros((U, max(C, 1), 3, 6))
-    S = np.zeros((max(3 * C, 1), max(3 * C, 1)))
-    b = np.zeros(max(3 * C, 1))
-    lam = np.zeros((max(C, 1), 3))
+    f, a0, acc, e, S, b, lam = _workspace(U, C)
     _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, ms, axle_unit, U, A, C,
                    f, a0, e, S, b, acc, lam)
     for i in range(U):
