@@ -341,7 +341,7 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
         else:
             off = np.zeros((1, 0))
         cols = frame_columns(st, params, g, off)
-        cols["s_m"] = driver.last.s - gains.preview_m if driver.last is not None else np.zeros(1)
+        cols["s_m"] = driver.front_s() if driver.last is not None else np.zeros(1)
         cols["lateral_error_m"] = driver.last.lateral.copy() if driver.last is not None else np.zeros(1)
         cols["speed_kmh"] = st.vel[:, 0, 0] * 3.6
         cols["brake_level"] = np.array([0.0 if brake_t0 is None else
@@ -359,7 +359,7 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
         for n in range(n_steps):
             t = float(state.t[0])
             delta, proj = driver.steer(state)
-            s_front = float(proj.s[0]) - gains.preview_m  # the preview point is preview_m ahead of the axle
+            s_front = float(driver.front_s(proj)[0])
             if brake_t0 is None and p["brake_start_s"] is not None and t >= p["brake_start_s"] - 1e-9:
                 brake_t0, brake_s0 = t, s_front
             if brake_t0 is None and p["brake_start_m"] is not None and s_front >= p["brake_start_m"]:

@@ -90,6 +90,11 @@ class Driver:
         self.last = proj
         return delta, proj
 
+    def front_s(self, proj=None) -> np.ndarray:
+        """Distance along the route of the front axle (N,): that of the preview point in ``proj`` (default: the
+        last projection) minus the preview distance."""
+        return (self.last if proj is None else proj).s - self.gains.preview_m
+
     def speed(self, state: State, u_ref) -> tuple[np.ndarray, np.ndarray]:
         """Drive torque (N,) and service brake torques (N, A, 2) holding the speed ``u_ref``."""
         a_cmd = self.gains.speed_gain_per_s * (np.asarray(u_ref, float) - state.vel[:, 0, 0])

@@ -158,7 +158,7 @@ class BrakeBendTask(ArticTask):
         st, p, c = self.state, self.params, self.cfg
         delta, proj = self.driver.steer(st, self.geo["axle"][:, 0])
         t = st.t
-        s_front = proj.s - self.driver.gains.preview_m
+        s_front = self.driver.front_s(proj)
         start = np.isnan(self.brake_t0) & (s_front >= self.ep["brake_at_m"])
         self.brake_t0[start] = t[start]
         braking = ~np.isnan(self.brake_t0)
@@ -206,7 +206,7 @@ class BrakeBendTask(ArticTask):
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
         info["failure"] = FAILURE_NAMES[fail]
         info["brake_level"] = self.pedal.copy()
-        s_front = self.driver.last.s - self.driver.gains.preview_m
+        s_front = self.driver.front_s()
         info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], -1.0)  # -1 until stopped
         return reward, (fail > 0) | success, success
 

@@ -133,7 +133,7 @@ class LaneChangeTask(ArticTask):
                   + np.where(fail, c["reward_failure"], 0.0))
         ra = self.peak[:, 1] / np.maximum(self.peak[:, 0], 1e-6)
         info["rearward_amplification"] = ra
-        s_front = self.driver.last.s - self.driver.gains.preview_m
+        s_front = self.driver.front_s()
         done = s_front >= self.routes.length
         success = ~self.failed & (ra <= 2.0) & (info["max_offtracking_m"] <= 0.8)
         return reward, fail | done, success

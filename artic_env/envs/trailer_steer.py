@@ -136,7 +136,7 @@ class TrailerSteerTask(ArticTask):
             off[:, i - 1] = left * turn
             hd[:, i - 1] = (heading - st.yaw[:, i] + np.pi) % (2 * np.pi) - np.pi
         proj = self.driver.last
-        s_front = proj.s - self.driver.gains.preview_m
+        s_front = self.driver.front_s(proj)
         curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :], proj.index)
         art = dyn.articulation(st)
         art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
@@ -147,7 +147,7 @@ class TrailerSteerTask(ArticTask):
         c = self.cfg
         off = np.abs(info["offtracking_m"]).sum(axis=1)
         fail = info["jackknife"] | info["rollover"]
-        s_front = self.driver.last.s - self.driver.gains.preview_m
+        s_front = self.driver.front_s()
         at_end = s_front >= self.routes.length
         a = self.state.steer[:, self.trailer_steer_axles] / self.limits
         reward = -c["reward_offtracking"] * off - c["reward_effort"] * (a ** 2).mean(axis=1) \
