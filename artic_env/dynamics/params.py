@@ -258,7 +258,7 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
                          for j, c in enumerate(v.couplings)], dtype=float).reshape(-1, NC)
         units.append(unit); axles.append(axle); coups.append(coup); uminvs.append(uminv)
         usups.append(_support_rows(v, axle, axle_unit, coup))
-        su, si, sw = _spatial_rows(v, axle) if model == "spatial" else _spatial_rows_or_zero(v, axle)
+        su, si, sw = _spatial_rows(v, axle) if model == "spatial" else _no_spatial_rows(v)
         sunits.append(su); siinvs.append(si); swheels.append(sw)
     N = len(vehicles)
     misc = np.zeros((N, NM))
@@ -297,11 +297,9 @@ def _spatial_static_loads(p: Params) -> np.ndarray:
     return static_loads(q)
 
 
-def _spatial_rows_or_zero(v: Vehicle, axle: np.ndarray):
-    try:
-        return _spatial_rows(v, axle)
-    except ValueError:  # the yaw-roll model does not need spatial data
-        return np.zeros((v.n_units, NSU)), np.zeros((v.n_units, 3, 3)), np.zeros((v.n_axles, 2, NSW))
+def _no_spatial_rows(v: Vehicle):
+    """Placeholder rows for a yaw-roll batch, which does not read them (and whose vehicle may lack springs)."""
+    return np.zeros((v.n_units, NSU)), np.zeros((v.n_units, 3, 3)), np.zeros((v.n_axles, 2, NSW))
 
 
 def _mu_array(mu, shape) -> np.ndarray:
