@@ -84,11 +84,11 @@ import numpy as np
 from numba import njit
 
 from ..tyres import tyre_force, wheel_slips
-from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_SMAX, A_SRATE, A_TBMAX, A_X,
+from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_TBMAX, A_X,
                      C_KROLL, C_SVERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE, M_MAXDRIVE, M_MAXPOWER, M_VLOW,
                      SU_H, SW_B, SW_F0, SW_K, SW_ZS, U_M)
 from .yawroll import (T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, _drive_torque, _solve_inplace,
-                      _wheel_steer, _wheel_update)
+                      _steer_step, _wheel_steer_cs, _wheel_update)
 
 _MIN_EZZ = 0.2  # a body tilted beyond ~78 deg has its wheels off the ground (the model ends there)
 
@@ -107,6 +107,13 @@ def _rotation(phi, theta, psi, R):
     R[2, 0] = -st
     R[2, 1] = ct * sf
     R[2, 2] = ct * cf
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _euler_rates(phi, theta, p, q, r):
+    """(phi', theta', psi') of the Z-Y-X Euler angles from the body rates (p, q, r)."""
+    qr = q * math.sin(phi) + r * math.cos(phi)
+    return p + math.tan(theta) * qr, q * math.cos(phi) - r * math.sin(phi), qr / math.cos(theta)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -408,7 +415,6 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
     C = coup.shape[1]
     h = dt / nsub
     Rm = np.zeros((U, 3, 3))
-    dw = np.zeros((A, 2))
     cw = np.ones((A, 2))
     sw = np.zeros((A, 2))
     kin = np.zeros((A, 2, 6))
@@ -432,14 +438,9 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                 fx[a, s] = tyre[n, a, s, T_FX]
                 fy[a, s] = tyre[n, a, s, T_FY]
         gap = 0.0
-        for _ in range(nsub):
-            for a in range(A):
-                smax = ax[a, A_SMAX]
-                if smax > 0.0:
-                    cmd = min(max(steer_cmd[n, a], -smax), smax)
-                    dmax = ax[a, A_SRATE] * h
-                    steer[n, a] += min(max(cmd - steer[n, a], -dmax), dmax)
-            _wheel_steer(steer[n], ax, A, dw, cw, sw)
+        for k in range(nsub):
+            if _steer_step(steer[n], steer_cmd[n], ax, A, h) or k == 0:  # wheel angles only when they moved
+                _wheel_steer_cs(steer[n], ax, A, cw, sw)
             _wheel_kinematics(xyz[n], w6[n], Rm, ax, sp, axle_unit, A, cw, sw, fx, fy, kin, fzq, fzc)
             for a in range(A):
                 R_ = ax[a, A_R]
@@ -465,15 +466,10 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                 xyz[n, i, 0] += h * vx
                 xyz[n, i, 1] += h * vy
                 xyz[n, i, 2] += h * vz
-                phi = euler[n, i, 0]
-                th = euler[n, i, 1]
-                sf = math.sin(phi)
-                cf = math.cos(phi)
-                ct = math.cos(th)
-                qr = q * sf + r * cf
-                euler[n, i, 0] += h * (p + math.tan(th) * qr)
-                euler[n, i, 1] += h * (q * cf - r * sf)
-                euler[n, i, 2] += h * qr / ct
+                dphi, dth, dpsi = _euler_rates(euler[n, i, 0], euler[n, i, 1], p, q, r)
+                euler[n, i, 0] += h * dphi
+                euler[n, i, 1] += h * dth
+                euler[n, i, 2] += h * dpsi
                 _rotation(euler[n, i, 0], euler[n, i, 1], euler[n, i, 2], Rm[i])
             gap = max(gap, _project(xyz[n], w6[n], Rm, cp, sunit[n], C))
         drift[n] = gap
@@ -523,10 +519,9 @@ def planar_outputs(xyz, euler, w6, hitch3, pos, yaw, roll, vel, hitch):
             s = math.sin(psi)
             vel[n, i, 0] = c * vx + s * vy
             vel[n, i, 1] = -s * vx + c * vy
-            p, q, r = w6[n, i, 3], w6[n, i, 4], w6[n, i, 5]
-            qr = q * math.sin(phi) + r * math.cos(phi)
-            vel[n, i, 2] = qr / math.cos(th)
-            vel[n, i, 3] = p + math.tan(th) * qr
+            dphi, _, dpsi = _euler_rates(phi, th, w6[n, i, 3], w6[n, i, 4], w6[n, i, 5])
+            vel[n, i, 2] = dpsi
+            vel[n, i, 3] = dphi
         for k in range(C):
             psi = euler[n, k + 1, 2]
             c = math.cos(psi)
@@ -553,10 +548,9 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
     Rm = np.zeros((U, 3, 3))
     for i in range(U):
         _rotation(euler[i, 0], euler[i, 1], euler[i, 2], Rm[i])
-    dw = np.zeros((A, 2))
     cw = np.ones((A, 2))
     swh = np.zeros((A, 2))
-    _wheel_steer(steer_axle, ax, A, dw, cw, swh)
+    _wheel_steer_cs(steer_axle, ax, A, cw, swh)
     kin = np.zeros((A, 2, 6))
     fx = np.zeros((A, 2))
     fy = np.zeros((A, 2))
@@ -577,12 +571,9 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
         out[3 * i] = vx
         out[3 * i + 1] = vy
         out[3 * i + 2] = vz
-        p, q, r = w6[i, 3], w6[i, 4], w6[i, 5]
-        phi, th = euler[i, 0], euler[i, 1]
-        qr = q * math.sin(phi) + r * math.cos(phi)
-        out[3 * U + 3 * i] = p + math.tan(th) * qr
-        out[3 * U + 3 * i + 1] = q * math.cos(phi) - r * math.sin(phi)
-        out[3 * U + 3 * i + 2] = qr / math.cos(th)
+        rates = _euler_rates(euler[i, 0], euler[i, 1], w6[i, 3], w6[i, 4], w6[i, 5])
+        for k in range(3):
+            out[3 * U + 3 * i + k] = rates[k]
         for k in range(6):
             out[6 * U + 6 * i + k] = acc[i, k]
     td = min(max(drive, -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])

@@ -412,6 +412,22 @@ def _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U
             vrear[i - 1] = alpha + beta * cp[i - 1, C_XR]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _steer_step(steer, steer_cmd, ax, A, h):
+    """Move each steerable axle's steer towards its command, within its angle limit and its rate limit over
+    the substep h (in place); True if any axle moved."""
+    moved = False
+    for a in range(A):
+        smax = ax[a, A_SMAX]
+        if smax > 0.0:
+            cmd = min(max(steer_cmd[a], -smax), smax)
+            dmax = ax[a, A_SRATE] * h
+            old = steer[a]
+            steer[a] += min(max(cmd - old, -dmax), dmax)
+            moved = moved or steer[a] != old
+    return moved
+
+
 @njit(cache=True, error_model="numpy")
 def _drive_torque(total, share, power, omega):
     """The wheel's share of the drive torque, limited by the engine power: |T| <= share P / |omega|."""
@@ -625,16 +641,8 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
         _articulation_trig(yaw[n], C, cG, sG)
         for k in range(nsub):
             # steering with rate limits; the wheel angles only when the steer moved
-            moved = k == 0
-            for a in range(A):
-                smax = ax[a, A_SMAX]
-                if smax > 0.0:
-                    cmd = min(max(steer_cmd[n, a], -smax), smax)
-                    dmax = ax[a, A_SRATE] * h
-                    old = steer[n, a]
-                    steer[n, a] += min(max(cmd - old, -dmax), dmax)
-                    moved = moved or steer[n, a] != old
-            if moved:
+            moved = _steer_step(steer[n], steer_cmd[n], ax, A, h)
+            if moved or k == 0:
                 _wheel_steer_cs(steer[n], ax, A, cw, sw)
             _contact_velocities(vel[n], ax, axle_unit, A, cw, sw, uw, vw)
             # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
