@@ -12,6 +12,9 @@ Each is a small object built from an environment: ``ctrl = make_controller("ebs"
   out, and a steer correction towards the route's yaw rate (ArticBrakeBend, ArticSplitBrake).
 - ``unsteered``: trailer axles straight (ArticTrailerSteer, ArticLaneChange).
 - ``path-following``: seed 001's trailer steering law (ArticTrailerSteer, ArticLaneChange).
+- ``ra-feedback``: high-speed trailer steering against rearward amplification: each steered unit's axles steer
+  in proportion to its yaw-rate error against the tractor's yaw rate delayed by the travel time to the unit
+  (ArticLaneChange).
 """
 from __future__ import annotations
 
@@ -143,8 +146,80 @@ class PathFollowingController:
         return (cmd[:, self.task.trailer_steer_axles] / self.limits).astype(np.float32)
 
 
+class RAFeedback:
+    """High-speed trailer steering against rearward amplification (classical yaw-rate feedback).
+
+    A unit that follows the tractor's path yaws as the tractor did when the tractor was where the unit is:
+    its reference yaw rate is the tractor's, delayed by d_i / u (d_i: distance from the steer axle to the unit's
+    CG along the combination, u: speed). Every steerable axle of unit i steers
+
+        delta = gain_i * (r_i - r_0(t - d_i / u)) * (1 s),   clipped to the axle's limit,
+
+    towards the turn when the unit yaws more than its reference (for axles behind the unit's CG this turns
+    the unit back; a positive gain damps the amplified yaw). ``gains`` by unit kind (``dolly``, ``semitrailer``,
+    others under ``trailer``) in rad per rad/s. It reads the task's state (yaw rates, speed) and keeps the
+    tractor's yaw-rate history itself; an environment whose episode restarted (``task.steps == 0``) starts a
+    new history."""
+
+    name = "ra-feedback"
+
+    def __init__(self, env, gains: dict | None = None, history_s: float = 6.0):
+        self.task = task = _task(env)
+        if not task.trailer_steer_axles:
+            raise ValueError("ra-feedback needs steerable trailer axles")
+        g = {"dolly": 1.5, "semitrailer": 0.7, "trailer": 0.7}  # tuned on the A-triple, seeds 0-31
+        g.update(gains or {})
+        p = task.params
+        self.axles = np.array(task.trailer_steer_axles)
+        self.units = p.axle_unit[self.axles]
+        kinds = [p.vehicle.units[int(u)].kind for u in self.units]
+        self.gain = np.array([g.get(k, g["trailer"]) for k in kinds])
+        self.limits = p.axle[:, self.axles, A_SMAX]
+        self.n_hist = int(round(history_s / task.dt)) + 1
+        self.hist = None  # (N, n_hist) tractor yaw rate, newest last
+        self.dist = None
+
+    def reset(self, mask=None):
+        self.hist = None
+
+    def _distances(self, idx):
+        """Distance from the steer axle to each steered unit's CG along the combination (as set up straight)."""
+        geo = self.task.geo
+        d = np.zeros((len(idx), len(self.units)))
+        for k, u in enumerate(self.units):
+            seg = np.linalg.norm(geo["axle"][idx, 0] - geo["cg"][idx, 0], axis=-1)
+            for j in range(1, int(u) + 1):  # through each coupling
+                seg = seg + np.linalg.norm(geo["cg"][idx, j - 1] - geo["hitch"][idx, j - 1], axis=-1) \
+                    + np.linalg.norm(geo["hitch"][idx, j - 1] - geo["cg"][idx, j], axis=-1)
+            d[:, k] = seg
+        return d
+
+    def __call__(self, obs):
+        task = self.task
+        st = task.state
+        N = st.yaw.shape[0]
+        r0 = st.vel[:, 0, 2]
+        new = task.steps == 0
+        if self.hist is None or self.hist.shape[0] != N:
+            self.hist = np.repeat(r0[:, None], self.n_hist, axis=1)
+            self.dist = self._distances(np.arange(N))
+            new = np.zeros(N, bool)
+        if new.any():
+            i = np.nonzero(new)[0]
+            self.hist[i] = r0[i, None]
+            self.dist[i] = self._distances(i)
+        self.hist = np.roll(self.hist, -1, axis=1)
+        self.hist[:, -1] = r0
+        u = np.maximum(st.vel[:, 0, 0], 1.0)
+        lag = np.clip(np.rint(self.dist / (u[:, None] * task.dt)).astype(np.int64), 0, self.n_hist - 1)
+        r_ref = np.take_along_axis(self.hist, self.n_hist - 1 - lag, axis=1)
+        err = st.vel[:, self.units, 2] - r_ref
+        cmd = np.clip(self.gain * err, -self.limits, self.limits)
+        return (cmd / self.limits).astype(np.float32)
+
+
 CONTROLLERS = {"driver": PlainDriver, "ebs": EBS, "esc": ESC, "unsteered": Unsteered,
-               "path-following": PathFollowingController}
+               "path-following": PathFollowingController, "ra-feedback": RAFeedback}
 
 
 def make_controller(name: str, env, **kw):

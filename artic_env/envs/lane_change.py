@@ -1,104 +1,282 @@
-"""ArticLaneChange-v0: ISO 14791 single lane change at about 80 km/h with steered trailer axles.
+"""ArticLaneChange-v0: the PBS / SAE J2179 / ISO 14791 single lane change at 80-88 km/h: trailer steering against
+rearward amplification and high-speed transient off-tracking.
 
 ## Description
-The driver follows a single lane change (cosine-shaped lateral shift of 3 to 3.7 m, length set so the
-path's peak lateral acceleration is 1.5 to 2.5 m/s^2) at 75 to 85 km/h. Multi-articulated vehicles
-amplify the motion towards the rear (rearward amplification, SAE J2179) and their rear units
-overshoot the tractor's path (high-speed transient off-tracking, PBS: <= 0.6 to 1.2 m). The agent
-steers the steerable trailer and dolly axles to keep the rear units on the tractor's path. Default
-vehicle ``a-double``.
+The manoeuvre of the standards: at 80 to 88 km/h the steer axle's lateral acceleration is one period of a
+0.4 Hz sine of about 0.15 g (``manoeuvre_frequency_hz``, ``steer_axle_peak_g``), to the left or the right,
+a lateral shift of a / (2 pi f^2) (about 1.4 m). It is driven **closed-loop**: the route is the path whose
+lateral acceleration at the episode's speed is that sine, y(x) = d (tau - sin tau) / (2 pi), tau = 2 pi x / L,
+L = u / f, and the driver follows it with its front axle. Closed loop rather than an open-loop sine steer
+because (i) the steer-axle lateral acceleration, the denominator of rearward amplification, is then set by the
+path whatever the randomised tyres and loads do to the tractor's steering response (an open-loop steer would
+have to be re-tuned per episode to give 0.15 g), and (ii) the tractor ends on a straight path 1.4 m across, so
+the rear units' overshoot beyond the steer axle's final lateral position (the transient off-tracking) is
+defined. The driver's preview (``driver_preview_m``) keeps its phase lag small, so the steer axle's lateral
+acceleration is close to the path's (measured: peak 0.14-0.16 g, energy at 0.4 Hz).
+
+Multi-articulated combinations amplify this motion towards the rear: at 0.4 Hz the A-triple's last trailer
+swings about 2.5 times as hard as the tractor (close to its rollover threshold) and overshoots the tractor's
+path. The agent steers the steerable trailer and dolly axles to keep the rear units calm and on the path.
+Default vehicle ``a-triple``; every combination with steerable trailer axles by keyword (``vehicle=...``).
+Randomised per episode: speed, direction, steer-axle peak, road friction, the semitrailers' payload (laden or
+part-laden, ``laden_probability``, ``part_load_fraction``) and the cornering stiffness of the tractor's and
+the trailers' tyres (``tractor_cornering_scale``, ``trailer_cornering_scale``, factors on the vehicle file's
+normalised cornering coefficients).
+
+## Measures (PBS)
+- Rearward amplification RA: peak |lateral acceleration| of the rearmost roll-coupled unit over the peak
+  |lateral acceleration| of the steer axle. The rearmost roll-coupled unit is the last unit together with the
+  trailers ahead of it joined by roll-stiff couplings (fifth wheels, B-links), the prime mover excluded (its
+  steer axle is the reference): the dolly and last semitrailer of an A-double or A-triple, both trailers of a
+  B-double, the semitrailer of a tractor-semitrailer. Its lateral acceleration is the mean of its units' CG
+  lateral accelerations weighted by sprung mass x CG height. The steer axle's is the tractor's CG lateral
+  acceleration plus x_steer x yaw acceleration (each sample is taken at the middle of a step: mean of the CG
+  accelerations at its two ends, yaw acceleration from the change of yaw rate).
+- High-speed transient off-tracking HSTO: the largest overshoot of the last axle's lateral position beyond the
+  steer axle's final lateral position (the route runs along +x, so lateral is y), measured in the direction
+  of the lane change; 0 if the last axle never passes it.
+- Static rollover threshold SRT of the rearmost roll-coupled unit, estimated from the episode's vehicle data:
+  the lateral acceleration at which its tyres' restoring moment sum(F_z T/2) is used up by the overturning
+  moment a_y sum(m h) of its sprung and unsprung masses plus the lateral shift of its sprung masses rolling on
+  their suspensions, g m_s h_s phi with phi = a_y m_s h_s / (K - m_s g h_s) (K the roll stiffness of its axles,
+  h_s the sprung CG height above the roll centre). Tyre vertical compliance and lash are not modelled, so
+  this is the model's own threshold: about 0.49 g for the laden A-triple's last semitrailer and dolly,
+  higher than the 0.35-0.45 g typical of laden semitrailers.
 
 ## Action space
 ``Box(-1, 1, (n_steered_axles,))``: each steerable trailer or dolly axle's steer angle / its limit.
 
 ## Observation space
-``Box(-10, 10, (n,), float32)``: tractor speed (/ 25 m/s), each unit's yaw rate (/ 0.5 rad/s) and lateral
-acceleration (/ g), articulation angles and rates (/ 0.5), off-tracking of each trailing unit's rear
-end from the fifth-wheel path (/ 1 m), the steer angles of the steered axles (/ limit), the route's
-lateral offset 0, 10, 20, 40 m ahead of the driver's preview point (``driver_preview_m``), relative to the
-tractor's front axle in its heading frame (/ 4 m).
+``Box(-10, 10, (n,), float32)``, n = 1 + 2U + 2C + (U - 1) + n_steered_axles + 4 (U units, C couplings;
+A-triple: 48):
+
+| entries | quantity | scale |
+|---|---|---|
+| 1 | tractor speed | / 25 m/s |
+| U | yaw rate of each unit | / 0.5 rad/s |
+| U | CG lateral acceleration of each unit | / g |
+| C | articulation angle of each coupling | / 0.5 rad |
+| C | articulation rate of each coupling | / 0.5 rad/s |
+| U - 1 | off-tracking of each trailing unit's rear end from the fifth-wheel path | / 1 m |
+| n_steered_axles | steer angle of each steered trailer axle | / its limit |
+| 4 | the route's lateral offset 0, 10, 20, 40 m ahead of the driver's preview point, relative to the tractor's front axle in its heading frame | / 4 m |
 
 ## Rewards
-Per step: - ``reward_offtracking`` x sum of squared off-tracking - ``reward_amplification`` x (max(0,
-|a_y| rearmost - peak |a_y| tractor so far) / g)^2 - ``reward_effort`` x the mean squared trailer steer angle
-(relative to its limit);
-``reward_failure`` on jack-knife or rollover.
+Per step: - ``reward_offtracking`` x sum of squared off-tracking (m^2) - ``reward_amplification`` x (max(0,
+|a_y| rearmost roll-coupled unit - peak |a_y| of the steer axle so far) / g)^2 x 100 - ``reward_effort`` x the
+mean squared trailer steer angle (relative to its limit); ``reward_failure`` on jack-knife or rollover.
 
 ## Episode end
-Terminates on jack-knife or rollover, or when the lane change and ``exit_m`` are done; truncated after 300
-steps. At the end ``info['rearward_amplification']`` (peak |a_y| of the rearmost unit / of the tractor)
-and ``info['max_offtracking_m']``; ``is_success`` when rearward amplification <= 2.0 and off-tracking
-<= 0.8 m (Swedish PBS proposal: 2.4 and 0.8 m).
+Terminates on jack-knife (``jackknife_deg``) or rollover (all wheels of one side of a unit lifted), or when
+the front axle reaches the end of the route (``approach_m`` + one manoeuvre length + ``exit_m``, about 10 s);
+truncated after ``max_episode_steps``. ``info`` carries, at every step, the running
+``rearward_amplification``, ``hsto_m``, ``steer_axle_peak_g``, ``srt_g`` (the estimate above) and ``ra_limit`` (``ra_limit_per_srt``
+x SRT); at the episode's end they are its final values (``final_metrics``). ``is_success`` follows PBS
+level 1: no jack-knife or rollover, RA <= 5.7 x SRT of the rearmost roll-coupled unit and HSTO <= 0.6 m
+(``hsto_limit_m``). PBS rather than the Swedish proposal (yaw-rate RA < 2.4, HSTO < 0.8 m) because RA is
+measured here as PBS does, on lateral acceleration, and its limit then depends on the rear unit's rollover
+threshold, which is what amplification endangers.
 
 ## Arguments
-``gymnasium.make("ArticLaneChange-v0", vehicle="a-double", model="yaw-roll", render_mode=None, **overrides)``;
+``gymnasium.make("ArticLaneChange-v0", vehicle="a-triple", model="yaw-roll", render_mode=None, **overrides)``;
 ``model="spatial"`` runs seed 000's 6-DOF model; every key of ``configs/envs/ArticLaneChange-v0.yaml`` can be
-overridden.
+overridden. A vehicle without steerable trailer axles (``car-trailer``) is refused.
 
 ## Version history
-- v0: first release.
+- v0: first release (cosine lane change of 1.5-2.5 m/s^2 path acceleration, A-double default). Revised, id
+  kept: the PBS single lane change at 0.4 Hz and 0.15 g, A-triple default with randomised payload and tyres,
+  PBS rearward amplification and HSTO as success criteria (``info['max_offtracking_m']`` is still the largest
+  off-tracking from the fifth-wheel path).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from .. import dynamics as dyn
-from ..dynamics.params import A_SMAX, G
+from ..dynamics.params import (A_CA, A_HT, A_KROLL, A_R, A_SMAX, A_X, C_KROLL, G, U_H, U_HS, U_M, U_MS,
+                               Params, build_params)
 from ..roads import Route
+from ..vehicles import Unladen
 from .base import ArticTask
 from .shells import ArticEnv, ArticVectorEnv
+
+_TAIL_M = 100.0
+_LEAD_M = 80.0
+_DS = 0.5
+
+
+def pbs_lane_change_route(approach_m: float, length_m: float, offset_m: float, exit_m: float,
+                          ds: float = _DS) -> Route:
+    """Straight approach, the single lane change whose lateral acceleration at constant speed u is one sine
+    period (``length_m`` = u / f; lateral shift ``offset_m`` = a / (2 pi f^2), signed, positive left), straight
+    exit. Built as a straight route whose samples in and after the manoeuvre are shifted sideways."""
+    r = Route([{"straight": {"length_m": approach_m}}, {"straight": {"length_m": length_m}},
+               {"straight": {"length_m": exit_m}}], ds=ds, tail_m=_TAIL_M, lead_m=_LEAD_M)
+    x = r.xy[:, 0]
+    # densify the manoeuvre so the polyline follows the curve closely (4 samples per ds)
+    inside = (x > approach_m) & (x < approach_m + length_m)
+    extra = np.linspace(approach_m, approach_m + length_m, int(math.ceil(4 * length_m / ds)) + 1)
+    x = np.union1d(x[~inside], extra)
+    tau = np.clip((x - approach_m) / length_m, 0.0, 1.0) * 2.0 * math.pi
+    y = offset_m * (tau - np.sin(tau)) / (2.0 * math.pi)
+    dy = offset_m / length_m * (1.0 - np.cos(tau))
+    ddy = offset_m * 2.0 * math.pi / length_m ** 2 * np.sin(tau)
+    r.xy = np.stack([x, y], axis=1)
+    r.heading = np.arctan(dy)
+    r.curvature = ddy / (1.0 + dy ** 2) ** 1.5
+    d = np.hypot(*np.diff(r.xy, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(d)])
+    r.s = s - s[np.searchsorted(x, 0.0)]
+    r.length = float(r.s[-1] - _TAIL_M)
+    r.end_xy = r.xy[np.searchsorted(r.s, r.length)]
+    r.segments = [("straight", {"length_m": approach_m}), ("pbs-lane-change", {"length_m": length_m,
+                                                                                "offset_m": offset_m}),
+                  ("straight", {"length_m": exit_m})]
+    return r
+
+
+def rearmost_roll_coupled_units(params: Params) -> list[int]:
+    """The last unit and the trailers ahead of it joined to it by roll-stiff couplings, prime mover excluded."""
+    units = [params.n_units - 1]
+    while units[0] > 1 and params.coup[0, units[0] - 1, C_KROLL] > 0:
+        units.insert(0, units[0] - 1)
+    return units
+
+
+def static_rollover_threshold(params: Params, units: list[int], i: int = 0) -> float:
+    """Estimated static rollover threshold (g) of the roll-coupled ``units`` of environment ``i`` (see the
+    module docstring: restoring moment of the tyres' static loads over the half tracks against the overturning
+    moment of the masses, with the sprung masses' roll on the axles' roll stiffness)."""
+    fz = dyn.static_loads(params)[i]  # (A, 2)
+    axles = [a for a in range(params.n_axles) if params.axle_unit[a] in units]
+    restoring = float(sum(fz[a].sum() * params.axle[i, a, A_HT] for a in axles))
+    u = params.unit[i]
+    m_unsprung = u[units, U_M] - u[units, U_MS]
+    r_wheel = np.array([np.mean([params.axle[i, a, A_R] for a in axles if params.axle_unit[a] == k]) for k in units])
+    mh = float((u[units, U_MS] * u[units, U_H]).sum() + (m_unsprung * r_wheel).sum())
+    msh = float((u[units, U_MS] * u[units, U_HS]).sum())
+    K = float(sum(params.axle[i, a, A_KROLL] for a in axles)) - G * msh
+    if K <= 0:
+        return 0.0
+    return restoring / (mh + G * msh ** 2 / K) / G
 
 
 class LaneChangeTask(ArticTask):
     env_id = "ArticLaneChange-v0"
     route_capacity = 1800
+    requires_steerable_trailer_axles = True
+    final_metrics = ("rearward_amplification", "hsto_m")
 
     def setup(self):
-        self.limits = self.params.axle[:, self.trailer_steer_axles, A_SMAX] if self.trailer_steer_axles else None
-        self.peak = np.zeros((self.N, 2))
+        if not self.trailer_steer_axles:
+            raise ValueError(f"{self.env_id}: vehicle {self.vehicle.name!r} has no steerable trailer or dolly "
+                             "axle, so there is nothing for the agent to steer")
+        c = self.cfg
+        self.limits = self.params.axle[:, self.trailer_steer_axles, A_SMAX]
+        self.rrcu = rearmost_roll_coupled_units(self.params)
+        # for the rollover threshold the prime mover joins when the group rests on its fifth wheel (a
+        # semitrailer's kingpin load and roll moment go to the tractor's axles)
+        self.srt_units = ([0] if self.rrcu[0] == 1 and self.params.coup[0, 0, C_KROLL] > 0 else []) + self.rrcu
+        self.steer_x = self.params.axle[0, self.steer_axles_tractor[0], A_X]
+        self.last_axle = self.A - 1
+        self.peak = np.zeros((self.N, 2))  # steer axle, rearmost roll-coupled unit
         self.failed = np.zeros(self.N, bool)
+        self.y_last_max = np.zeros(self.N)  # largest lateral position of the last axle, in the lane change's direction
+        self.srt = np.zeros(self.N)
+        self.weights = np.zeros((self.N, len(self.rrcu)))
+        self.prev_r = np.zeros(self.N)
+        self.last_steer_axle_ay = np.zeros(self.N)
+        self.prev_ay = np.zeros((self.N, self.U))
+        self._srt_cache: dict = {}
+        self._tare = c["unladen_semitrailer"]
 
     @property
     def action_size(self):
-        return max(len(self.trailer_steer_axles), 1)
+        return len(self.trailer_steer_axles)
 
     @property
     def observation_size(self):
         return 1 + 2 * self.U + 2 * self.C + (self.U - 1) + self.action_size + 4
 
     def default_route(self):
-        return Route([{"straight": {"length_m": 40.0}}, {"lane-change": {"length_m": 70.0, "offset_m": 3.5}},
-                      {"straight": {"length_m": 200.0}}], ds=0.5, tail_m=100.0, lead_m=80.0)
+        c = self.cfg
+        return pbs_lane_change_route(c["approach_m"], 61.0, 1.4, c["exit_m"])
 
+    # -- episode sampling --------------------------------------------------------------------
     def sample_episode(self, rng):
         c = self.cfg
         u = rng.uniform(*c["speed_kmh"]) / 3.6
-        off = rng.uniform(*c["lane_offset_m"]) * rng.choice([-1.0, 1.0])
-        ay = rng.uniform(*c["lateral_accel"])
-        # y = off/2 (1 - cos(pi x / L)): peak lateral acceleration u^2 |off|/2 (pi/L)^2
-        L = math.pi * u * math.sqrt(abs(off) / (2.0 * ay))
-        return {"speed": u, "mu": rng.uniform(*c["mu"]), "offset": off, "length": L}
+        f = float(c["manoeuvre_frequency_hz"])
+        a = rng.uniform(*c["path_peak_g"]) * G
+        side = rng.choice([-1.0, 1.0])
+        load = 1.0 if rng.random() < c["laden_probability"] else rng.uniform(*c["part_load_fraction"])
+        return {"speed": u, "mu": rng.uniform(*c["mu"]), "offset": side * a / (2.0 * math.pi * f * f),
+                "length": u / f, "load": round(load, 2),
+                "ca_tractor": rng.uniform(*c["tractor_cornering_scale"]),
+                "ca_trailer": rng.uniform(*c["trailer_cornering_scale"])}
 
     def make_route(self, ep):
         c = self.cfg
-        return Route([{"straight": {"length_m": c["approach_m"]}},
-                      {"lane-change": {"length_m": float(ep["length"]), "offset_m": float(ep["offset"])}},
-                      {"straight": {"length_m": c["exit_m"]}}], ds=0.5, tail_m=100.0, lead_m=80.0)
+        return pbs_lane_change_route(c["approach_m"], float(ep["length"]), float(ep["offset"]), c["exit_m"])
+
+    def _loaded_vehicle(self, load: float):
+        """The vehicle with its semitrailers at ``load`` of their payload; units without ``unladen`` data in the
+        vehicle file get the YAML's ``unladen_semitrailer`` tare (semitrailers only)."""
+        v = self.vehicle
+        units = []
+        for u in v.units:
+            if u.unladen is None and u.kind == "semitrailer":
+                t = self._tare
+                u = dataclasses.replace(u, unladen=Unladen(
+                    mass_kg=t["mass_kg"], sprung_mass_kg=t["mass_kg"] - (u.mass_kg - u.sprung_mass_kg),
+                    yaw_inertia_kgm2=u.yaw_inertia_kgm2 * t["mass_kg"] / u.mass_kg,
+                    roll_inertia_kgm2=u.roll_inertia_kgm2 * t["mass_kg"] / u.mass_kg, cg_height_m=t["cg_height_m"]))
+            units.append(u)
+        return dataclasses.replace(v, units=tuple(units)).with_load(load)
+
+    def variant_params(self, load, mu, grade=0.0, camber=0.0):
+        key = round(float(load), 3)
+        base = self._variants.get(key)
+        if base is None:
+            base = build_params(self._loaded_vehicle(key), 1, model=self.model)
+            self._variants[key] = base
+            self._srt_cache[key] = static_rollover_threshold(base, self.srt_units)
+        p = base.with_mu(np.broadcast_to(mu, (1, self.A, 2)))
+        return p.with_road(grade, camber)
 
     def on_reset(self, idx):
+        c = self.cfg
+        for i in idx:
+            tractor = self.params.axle_unit == 0
+            scale = np.where(tractor, self.ep["ca_tractor"][i], self.ep["ca_trailer"][i])
+            self.params.axle[i, :, A_CA] *= scale  # the row was just assigned from the cached variant
+            self.srt[i] = self._srt_cache[round(float(self.ep["load"][i]), 3)]
+        ms_h = self.params.unit[:, self.rrcu, U_MS] * self.params.unit[:, self.rrcu, U_H]
+        self.weights[idx] = (ms_h / ms_h.sum(axis=1, keepdims=True))[idx]
         self.peak[idx] = 0.0
         self.failed[idx] = False
+        self.y_last_max[idx] = -np.inf
+        self.prev_r[idx] = self.state.vel[idx, 0, 2]
+        self.prev_ay[idx] = self.state.acc[idx, :, 1]
         self.driver.steer(self.state, self.geo["axle"][:, 0])
 
+    def reset_info(self, i):
+        out = super().reset_info(i)
+        out.update({"load": float(self.ep["load"][i]), "srt_g": float(self.srt[i]),
+                    "path_peak_g": abs(float(self.ep["offset"][i])) * 2.0 * math.pi
+                    * self.cfg["manoeuvre_frequency_hz"] ** 2 / G})
+        return out
+
+    # -- stepping ----------------------------------------------------------------------------
     def apply_action(self, a):
         delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
         drive, brake = self.driver.speed(self.state, self.ep["speed"])
         inputs = dyn.Inputs(np.zeros((self.N, self.A)), drive, brake)
         inputs.steer[:, self.steer_axles_tractor] = delta[:, None]
-        if self.trailer_steer_axles:
-            inputs.steer[:, self.trailer_steer_axles] = a * self.limits
+        inputs.steer[:, self.trailer_steer_axles] = a * self.limits
         return inputs
 
     def observe(self):
@@ -113,29 +291,50 @@ class LaneChangeTask(ArticTask):
         c, s = np.cos(st.yaw[:, 0]), np.sin(st.yaw[:, 0])
         rel = ahead - geo["axle"][:, 0][:, None, :]
         lat_ahead = -s[:, None] * rel[..., 0] + c[:, None] * rel[..., 1]
-        steer = st.steer[:, self.trailer_steer_axles] / self.limits if self.trailer_steer_axles else np.zeros((self.N, 1))
+        steer = st.steer[:, self.trailer_steer_axles] / self.limits
         art = dyn.articulation(st)
         art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
         return np.concatenate([st.vel[:, 0, :1] / 25.0, st.vel[:, :, 2] / 0.5, st.acc[:, :, 1] / G, art / 0.5,
                                art_rate / 0.5, off, steer, lat_ahead / 4.0], axis=1)
 
+    def lateral_accelerations(self):
+        """(steer axle, rearmost roll-coupled unit) lateral accelerations at the middle of the last step, m/s^2."""
+        st = self.state
+        ay_mid = 0.5 * (st.acc[:, :, 1] + self.prev_ay)
+        r = st.vel[:, 0, 2]
+        a_steer = ay_mid[:, 0] + self.steer_x * (r - self.prev_r) / self.dt
+        a_rear = (self.weights * ay_mid[:, self.rrcu]).sum(axis=1)
+        self.prev_r = r.copy()
+        self.prev_ay = st.acc[:, :, 1].copy()
+        return a_steer, a_rear
+
     def evaluate(self, prev, info):
         c = self.cfg
-        ay = np.abs(self.state.acc[:, :, 1])
-        self.peak[:, 0] = np.maximum(self.peak[:, 0], ay[:, 0])
-        self.peak[:, 1] = np.maximum(self.peak[:, 1], ay[:, -1])
-        excess = np.maximum(ay[:, -1] - self.peak[:, 0], 0.0) / G
+        a_steer, a_rear = self.lateral_accelerations()
+        self.last_steer_axle_ay = a_steer
+        self.peak[:, 1] = np.maximum(self.peak[:, 1], np.abs(a_rear))
+        excess = np.maximum(np.abs(a_rear) - np.maximum(self.peak[:, 0], np.abs(a_steer)), 0.0) / G
+        self.peak[:, 0] = np.maximum(self.peak[:, 0], np.abs(a_steer))
+        side = np.sign(self.ep["offset"])
+        self.y_last_max = np.maximum(self.y_last_max, side * self.geo["axle"][:, self.last_axle, 1])
+        y_steer = side * self.geo["axle"][:, 0, 1]
+        hsto = np.maximum(self.y_last_max - y_steer, 0.0)
         fail = info["jackknife"] | info["rollover"]
         self.failed |= fail
-        steer = self.state.steer[:, self.trailer_steer_axles] / self.limits if self.trailer_steer_axles else 0.0
+        steer = self.state.steer[:, self.trailer_steer_axles] / self.limits
         reward = (-c["reward_offtracking"] * (info["offtracking_m"] ** 2).sum(axis=1)
-                  - c["reward_amplification"] * excess ** 2 - c["reward_effort"] * np.mean(np.square(steer), axis=-1)
+                  - c["reward_amplification"] * 100.0 * excess ** 2
+                  - c["reward_effort"] * np.mean(np.square(steer), axis=-1)
                   + np.where(fail, c["reward_failure"], 0.0))
         ra = self.peak[:, 1] / np.maximum(self.peak[:, 0], 1e-6)
+        ra_limit = c["ra_limit_per_srt"] * self.srt
         info["rearward_amplification"] = ra
-        s_front = self.driver.front_s()
-        done = s_front >= self.routes.length
-        success = ~self.failed & (ra <= 2.0) & (info["max_offtracking_m"] <= 0.8)
+        info["hsto_m"] = hsto
+        info["steer_axle_peak_g"] = self.peak[:, 0] / G
+        info["srt_g"] = self.srt.copy()
+        info["ra_limit"] = ra_limit
+        done = self.driver.front_s() >= self.routes.length
+        success = ~self.failed & (ra <= ra_limit) & (hsto <= c["hsto_limit_m"])
         return reward, fail | done, success
 
 
