@@ -153,13 +153,14 @@ class RAFeedback:
     its reference yaw rate is the tractor's, delayed by d_i / u (d_i: distance from the steer axle to the unit's
     CG along the combination, u: speed). Every steerable axle of unit i steers
 
-        delta = gain_i * (r_i - r_0(t - d_i / u)) * (1 s),   clipped to the axle's limit,
+        delta = gain_i * (r_i - r_0(t - d_i / u)),   clipped to the axle's limit,
 
-    towards the turn when the unit yaws more than its reference (for axles behind the unit's CG this turns
-    the unit back; a positive gain damps the amplified yaw). ``gains`` by unit kind (``dolly``, ``semitrailer``,
-    others under ``trailer``) in rad per rad/s. It reads the task's state (yaw rates, speed) and keeps the
-    tractor's yaw-rate history itself; an environment whose episode restarted (``task.steps == 0``) starts a
-    new history."""
+    i.e. towards the side the unit yaws too much to; for axles behind the unit's CG the tyre force this
+    produces turns the unit back, so a positive gain damps the amplified yaw. ``gains`` by unit kind
+    (``dolly``, ``semitrailer``, any other under ``trailer``) in rad of steer per rad/s of yaw-rate error; the
+    defaults were tuned on the A-triple in ArticLaneChange-v0 (seeds 0-31). It reads the task's state (yaw
+    rates, speed, geometry) and keeps the tractor's yaw-rate history itself; an environment whose episode
+    restarted (``task.steps == 0``) starts a new history."""
 
     name = "ra-feedback"
 

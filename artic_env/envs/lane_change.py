@@ -3,25 +3,29 @@ rearward amplification and high-speed transient off-tracking.
 
 ## Description
 The manoeuvre of the standards: at 80 to 88 km/h the steer axle's lateral acceleration is one period of a
-0.4 Hz sine of about 0.15 g (``manoeuvre_frequency_hz``, ``steer_axle_peak_g``), to the left or the right,
-a lateral shift of a / (2 pi f^2) (about 1.4 m). It is driven **closed-loop**: the route is the path whose
-lateral acceleration at the episode's speed is that sine, y(x) = d (tau - sin tau) / (2 pi), tau = 2 pi x / L,
-L = u / f, and the driver follows it with its front axle. Closed loop rather than an open-loop sine steer
-because (i) the steer-axle lateral acceleration, the denominator of rearward amplification, is then set by the
-path whatever the randomised tyres and loads do to the tractor's steering response (an open-loop steer would
-have to be re-tuned per episode to give 0.15 g), and (ii) the tractor ends on a straight path 1.4 m across, so
-the rear units' overshoot beyond the steer axle's final lateral position (the transient off-tracking) is
-defined. The driver's preview (``driver_preview_m``) keeps its phase lag small, so the steer axle's lateral
-acceleration is close to the path's (measured: peak 0.14-0.16 g, energy at 0.4 Hz).
+0.4 Hz sine of about 0.15 g (``manoeuvre_frequency_hz``), to the left or the right. It is driven
+**closed-loop**: the route is the path whose lateral acceleration at the episode's speed u is that sine,
+y(x) = d (tau - sin tau) / (2 pi), tau = 2 pi x / L, L = u / f, d = a / (2 pi f^2) (a lateral shift of about
+1.7 m), and the driver (front-axle preview steering, ``driver_*``) follows it with the steer axle. Closed loop
+rather than an open-loop sine steer because (i) the steer-axle lateral acceleration, the denominator of
+rearward amplification, is then set by the path whatever the randomised tyres and loads do to the tractor's
+steering response (an open-loop steer amplitude would have to be re-tuned per episode to give 0.15 g), and
+(ii) the tractor ends on a straight path beside the first, so the rear units' overshoot beyond the steer
+axle's final lateral position (the transient off-tracking) is defined. The driver rounds the path a little,
+so the path is drawn with a peak of 0.17-0.19 g (``path_peak_g``) and the steer axle's measured peak is
+0.14-0.16 g (5-95 %); its first lobe lasts 1.25 s, half a 0.4 Hz period, and the return lobe, while the
+driver settles onto the new line, is about 75 % as large and slower.
 
-Multi-articulated combinations amplify this motion towards the rear: at 0.4 Hz the A-triple's last trailer
-swings about 2.5 times as hard as the tractor (close to its rollover threshold) and overshoots the tractor's
-path. The agent steers the steerable trailer and dolly axles to keep the rear units calm and on the path.
+Multi-articulated combinations amplify this motion towards the rear: at 0.4 Hz the A-triple's rearmost
+dolly and semitrailer swing about twice as hard as the steer axle and overshoot its path by about 1.1 m.
+The agent steers the steerable trailer and dolly axles to keep the rear units calm and on the path.
 Default vehicle ``a-triple``; every combination with steerable trailer axles by keyword (``vehicle=...``).
-Randomised per episode: speed, direction, steer-axle peak, road friction, the semitrailers' payload (laden or
-part-laden, ``laden_probability``, ``part_load_fraction``) and the cornering stiffness of the tractor's and
-the trailers' tyres (``tractor_cornering_scale``, ``trailer_cornering_scale``, factors on the vehicle file's
-normalised cornering coefficients).
+Randomised per episode: speed, direction, path peak, road friction (``mu``), the semitrailers' payload (laden
+with ``laden_probability``, else a ``part_load_fraction`` of it; vehicle files without ``unladen`` data get
+the ``unladen_semitrailer`` tare) and the cornering stiffness of the tractor's and the trailers' tyres
+(``tractor_cornering_scale``, ``trailer_cornering_scale``: factors on the vehicle file's normalised cornering
+coefficients for wear, inflation and make). The trailers' cornering stiffness matters most: a lower one
+raises both rearward amplification and off-tracking.
 
 ## Measures (PBS)
 - Rearward amplification RA: peak |lateral acceleration| of the rearmost roll-coupled unit over the peak
@@ -35,20 +39,21 @@ normalised cornering coefficients).
 - High-speed transient off-tracking HSTO: the largest overshoot of the last axle's lateral position beyond the
   steer axle's final lateral position (the route runs along +x, so lateral is y), measured in the direction
   of the lane change; 0 if the last axle never passes it.
-- Static rollover threshold SRT of the rearmost roll-coupled unit, estimated from the episode's vehicle data:
-  the lateral acceleration at which its tyres' restoring moment sum(F_z T/2) is used up by the overturning
-  moment a_y sum(m h) of its sprung and unsprung masses plus the lateral shift of its sprung masses rolling on
-  their suspensions, g m_s h_s phi with phi = a_y m_s h_s / (K - m_s g h_s) (K the roll stiffness of its axles,
-  h_s the sprung CG height above the roll centre). Tyre vertical compliance and lash are not modelled, so
-  this is the model's own threshold: about 0.49 g for the laden A-triple's last semitrailer and dolly,
-  higher than the 0.35-0.45 g typical of laden semitrailers.
-
+- Static rollover threshold SRT of the rearmost roll-coupled unit (with the prime mover when the unit rests
+  on its fifth wheel, as a semitrailer does), estimated from the episode's vehicle data: the lateral
+  acceleration at which its tyres' restoring moment sum(F_z T/2) is used up by the overturning moment
+  a_y sum(m h) of its sprung and unsprung masses plus the lateral shift of its sprung masses rolling on their
+  suspensions, g m_s h_s phi with phi = a_y m_s h_s / (K - m_s g h_s) (K the roll stiffness of its axles,
+  h_s the sprung CG height above the roll centre). Tyre vertical compliance and lash are not in the model or
+  the estimate: it gives 0.53 g for the laden A-triple's last dolly and semitrailer (0.53-0.65 g over the
+  randomised loads), against 0.35-0.45 g typical of real laden semitrailers; a slow ramp steer in the model
+  brings its last semitrailer to a load transfer ratio of 0.86 at 0.43 g, i.e. wheel lift near 0.5 g.
 ## Action space
 ``Box(-1, 1, (n_steered_axles,))``: each steerable trailer or dolly axle's steer angle / its limit.
 
 ## Observation space
 ``Box(-10, 10, (n,), float32)``, n = 1 + 2U + 2C + (U - 1) + n_steered_axles + 4 (U units, C couplings;
-A-triple: 48):
+A-triple: 42):
 
 | entries | quantity | scale |
 |---|---|---|
@@ -62,20 +67,24 @@ A-triple: 48):
 | 4 | the route's lateral offset 0, 10, 20, 40 m ahead of the driver's preview point, relative to the tractor's front axle in its heading frame | / 4 m |
 
 ## Rewards
-Per step: - ``reward_offtracking`` x sum of squared off-tracking (m^2) - ``reward_amplification`` x (max(0,
-|a_y| rearmost roll-coupled unit - peak |a_y| of the steer axle so far) / g)^2 x 100 - ``reward_effort`` x the
-mean squared trailer steer angle (relative to its limit); ``reward_failure`` on jack-knife or rollover.
+Per step: - ``reward_offtracking`` x sum of squared off-tracking of the trailing units' rear ends from the
+fifth-wheel path (m^2) - ``reward_amplification`` x (max(0, |a_y| of the rearmost roll-coupled unit - peak
+|a_y| of the steer axle so far) / g)^2 - ``reward_effort`` x the mean squared trailer steer angle (relative to
+its limit); ``reward_failure`` on jack-knife or rollover.
 
 ## Episode end
 Terminates on jack-knife (``jackknife_deg``) or rollover (all wheels of one side of a unit lifted), or when
 the front axle reaches the end of the route (``approach_m`` + one manoeuvre length + ``exit_m``, about 10 s);
 truncated after ``max_episode_steps``. ``info`` carries, at every step, the running
-``rearward_amplification``, ``hsto_m``, ``steer_axle_peak_g``, ``srt_g`` (the estimate above) and ``ra_limit`` (``ra_limit_per_srt``
-x SRT); at the episode's end they are its final values (``final_metrics``). ``is_success`` follows PBS
-level 1: no jack-knife or rollover, RA <= 5.7 x SRT of the rearmost roll-coupled unit and HSTO <= 0.6 m
-(``hsto_limit_m``). PBS rather than the Swedish proposal (yaw-rate RA < 2.4, HSTO < 0.8 m) because RA is
-measured here as PBS does, on lateral acceleration, and its limit then depends on the rear unit's rollover
-threshold, which is what amplification endangers.
+``rearward_amplification`` (before the manoeuvre it divides by at least 0.02 g), ``hsto_m``,
+``steer_axle_peak_g``, ``srt_g`` (the estimate above) and ``ra_limit`` (``ra_limit_per_srt`` x SRT); at the
+episode's end (``final_info``) they are its results. The class attribute ``final_metrics`` names the two the
+evaluation reports. ``is_success`` follows PBS level 1: no jack-knife or rollover, RA <= 5.7 x SRT of the
+rearmost roll-coupled unit and HSTO <= 0.6 m (``hsto_limit_m``). PBS rather than the Swedish proposal
+(yaw-rate RA < 2.4, HSTO < 0.8 m) because RA is measured here as PBS does, on lateral acceleration, and its
+limit then follows the rear unit's rollover threshold, which is what amplification endangers. With the model's
+high thresholds (RA limit 3.0-3.7 for the A-triple) the unsteered A-triple fails on HSTO (about 1.1 m), not on
+RA (about 2.1); the reward's amplification term still asks for less.
 
 ## Arguments
 ``gymnasium.make("ArticLaneChange-v0", vehicle="a-triple", model="yaw-roll", render_mode=None, **overrides)``;
@@ -323,10 +332,10 @@ class LaneChangeTask(ArticTask):
         self.failed |= fail
         steer = self.state.steer[:, self.trailer_steer_axles] / self.limits
         reward = (-c["reward_offtracking"] * (info["offtracking_m"] ** 2).sum(axis=1)
-                  - c["reward_amplification"] * 100.0 * excess ** 2
+                  - c["reward_amplification"] * excess ** 2
                   - c["reward_effort"] * np.mean(np.square(steer), axis=-1)
                   + np.where(fail, c["reward_failure"], 0.0))
-        ra = self.peak[:, 1] / np.maximum(self.peak[:, 0], 1e-6)
+        ra = self.peak[:, 1] / np.maximum(self.peak[:, 0], 0.02 * G)  # floored: meaningful before the manoeuvre
         ra_limit = c["ra_limit_per_srt"] * self.srt
         info["rearward_amplification"] = ra
         info["hsto_m"] = hsto

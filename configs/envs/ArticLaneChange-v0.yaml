@@ -24,7 +24,7 @@ params:
   ra_limit_per_srt: 5.7         # PBS: RA <= 5.7 x SRT (g) of the rearmost roll-coupled unit
   hsto_limit_m: 0.6             # PBS level 1 high-speed transient off-tracking
   reward_offtracking: 1.0       # times the sum of squared off-tracking (m^2) per step
-  reward_amplification: 0.5     # times 100 x the squared excess (per g) of the rear unit's |a_y| over the steer axle's peak so far
+  reward_amplification: 50.0    # times the squared excess (in g) of the rear unit's |a_y| over the steer axle's peak so far
   reward_effort: 0.01
   reward_failure: -10.0
   driver_preview_m: 5.0
