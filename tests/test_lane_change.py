@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import artic_env  # noqa: F401
-from artic_env.dynamics.params import A_KROLL, G
+from artic_env.dynamics.params import A_KROLL, G, U_H, U_MS
 from artic_env.envs.lane_change import (LaneChangeTask, pbs_lane_change_route, rearmost_roll_coupled_units,
                                         static_rollover_threshold)
 
@@ -56,6 +56,36 @@ def test_static_rollover_threshold_estimate():
     assert rigid - srt < 0.1 * rigid  # the model's stiff suspensions take only a few per cent off
     part = t.variant_params(0.5, 0.9)  # half the payload: lower CG, higher threshold
     assert static_rollover_threshold(part, t.srt_units) > srt
+
+
+@pytest.mark.parametrize("load", [1.0, 0.5])
+def test_static_rollover_threshold_agrees_with_a_slow_ramp_steer_in_the_model(load):
+    """Quasi-static turn of slowly growing lateral acceleration: the load transfer ratio of the rearmost
+    roll-coupled unit's tyres grows linearly; where it would reach 1 is the model's threshold."""
+    from artic_env import dynamics as dyn
+    from artic_env.control.driver import Driver
+    from artic_env.dynamics.yawroll import T_FZQS
+    from artic_env.roads import Route
+    t = LaneChangeTask(1)
+    p = t.variant_params(load, np.full((t.A, 2), 1.2))
+    u = 50 / 3.6
+    st = dyn.initial_state(p, speed=u)
+    drv = Driver(Route([{"straight": {"length_m": 10.0}}]), p)
+    group = np.isin(p.axle_unit, t.rrcu)
+    w = p.unit[0, t.rrcu, U_MS] * p.unit[0, t.rrcu, U_H]
+    ay, ltr = [], []
+    for k in range(1200):  # steer 2 -> 10 degrees over 60 s
+        drive, brake = drv.speed(st, u)
+        inp = dyn.Inputs(np.zeros((1, t.A)), drive, brake)
+        inp.steer[:, t.steer_axles_tractor] = math.radians(2.0 + 8.0 * k / 1200)
+        st = dyn.step(st, inp, p, 0.05, 10)
+        fz = st.tyre[0][group][..., T_FZQS]
+        ltr.append(abs(fz[:, 1].sum() - fz[:, 0].sum()) / fz.sum())
+        ay.append(abs((w * st.acc[0, t.rrcu, 1]).sum() / w.sum()) / G)
+    ay, ltr = np.array(ay), np.array(ltr)
+    m = (ltr > 0.2) & (ltr < 0.9)
+    slope, icpt = np.polyfit(ay[m], ltr[m], 1)
+    assert static_rollover_threshold(p, t.srt_units) == pytest.approx((1 - icpt) / slope, rel=0.03)
 
 
 def test_car_trailer_is_refused():

@@ -46,8 +46,9 @@ raises both rearward amplification and off-tracking.
   suspensions, g m_s h_s phi with phi = a_y m_s h_s / (K - m_s g h_s) (K the roll stiffness of its axles,
   h_s the sprung CG height above the roll centre). Tyre vertical compliance and lash are not in the model or
   the estimate: it gives 0.53 g for the laden A-triple's last dolly and semitrailer (0.53-0.65 g over the
-  randomised loads), against 0.35-0.45 g typical of real laden semitrailers; a slow ramp steer in the model
-  brings its last semitrailer to a load transfer ratio of 0.86 at 0.43 g, i.e. wheel lift near 0.5 g.
+  randomised loads), against 0.35-0.45 g typical of real laden semitrailers. In a slow ramp steer in the model
+  the load transfer ratio of the group's tyres extrapolates to 1 at 0.533 g (tested); the semitrailer's own
+  wheels alone would lift near 0.50 g.
 ## Action space
 ``Box(-1, 1, (n_steered_axles,))``: each steerable trailer or dolly axle's steer angle / its limit.
 
