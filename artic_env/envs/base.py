@@ -67,6 +67,9 @@ class ArticTask:
     env_id: str = ""
     # metres of route per sample of the polyline; every route of a task fits ``route_capacity`` samples
     route_capacity: int = 4096
+    # the task's action steers trailer axles: a vehicle without steerable axles on its trailing units is
+    # refused by __init__ with a ValueError (rather than failing on the first step)
+    requires_steerable_trailer_axles: bool = False
 
     def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
                  **kwargs):
@@ -103,6 +106,10 @@ class ArticTask:
                                     and self.params.axle[0, a, A_SMAX] > 0]
         self.trailer_steer_axles = [a for a in range(self.A) if self.params.axle_unit[a] >= 1
                                     and self.params.axle[0, a, A_SMAX] > 0]
+        if self.requires_steerable_trailer_axles and not self.trailer_steer_axles:
+            raise ValueError(f"{self.env_id}: vehicle {self.vehicle.name!r} has no steerable trailer axle, and this "
+                             "environment's action steers the trailing units' axles; choose a vehicle whose trailer "
+                             "or dolly axles have steer_max_deg > 0")
         self.max_art = np.zeros((self.N, self.C))
         self.max_off = np.zeros((self.N, self.U - 1))
         self._reset_flags = np.ones(self.N, bool)

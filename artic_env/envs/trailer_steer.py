@@ -62,10 +62,9 @@ ROUTE_KINDS = ("roundabout", "pbs-turn", "s-bend", "random")
 class TrailerSteerTask(ArticTask):
     env_id = "ArticTrailerSteer-v0"
     route_capacity = 2000
+    requires_steerable_trailer_axles = True
 
     def setup(self):
-        if not self.trailer_steer_axles:
-            raise ValueError(f"{self.env_id}: vehicle {self.vehicle.name!r} has no steerable trailer axles")
         bad = [r for r in self.cfg["routes"] if r not in ROUTE_KINDS]
         if bad or not self.cfg["routes"]:
             raise ValueError(f"{self.env_id}: routes must be a non-empty list from {ROUTE_KINDS}, got {self.cfg['routes']}")
