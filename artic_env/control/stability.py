@@ -139,7 +139,7 @@ class PathFollowingController:
         pass
 
     def __call__(self, obs):
-        cmd = self.law(self.task.state, self.task.trail)
+        cmd = self.law(self.task.state, self.task.trail, reset=self.task._reset_flags)
         return (cmd[:, self.task.trailer_steer_axles] / self.limits).astype(np.float32)
 
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics import State, geometry
-from ..dynamics.params import A_SMAX, A_X, C_XF, C_XR, U_XR, Params
+from ..dynamics.params import A_CA, A_SMAX, A_X, C_XF, C_XR, U_XR, Params
 from ..metrics import PathHistory
 
 STEERING_LAWS = ("unsteered", "path-following")
@@ -51,51 +51,136 @@ class Unsteered:
 class PathFollowing:
     name = "path-following"
 
-    def __init__(self, params: Params, gain: float = 0.5, min_speed: float = 0.3):
+    def __init__(self, params: Params, gain: float = 0.5, min_speed: float = 0.3, iterations: int = 40,
+                 sat_start: float = 0.9):
         self.params = params
         self.gain = gain
         self.min_speed = min_speed
+        self.iterations = iterations
         self.axles = trailer_axles(params)
         self.units = sorted({int(params.axle_unit[a]) for a in self.axles})
+        self.unit_axles = {i: [a for a in self.axles if params.axle_unit[a] == i] for i in self.units}
         # no-slip point of each unit: the centre of its fixed (non-steerable) axles, if it has any
         self.noslip = []
         for i in range(params.n_units):
             fixed = [a for a in range(params.n_axles) if params.axle_unit[a] == i and params.axle[0, a, A_SMAX] == 0]
             self.noslip.append(params.axle[:, fixed, A_X].mean(axis=1) if fixed else None)
+        self._hints: dict = {}
+        self._trail_id = None
+        self._sat: dict = {}
+        self.sat_start = sat_start
 
-    def __call__(self, state: State, trail: PathHistory) -> np.ndarray:
+    def reset(self) -> None:
+        """Forget where each rear end was on the trail (the next call searches the whole trail)."""
+        self._hints = {}
+        self._sat = {}
+
+    def _closest(self, trail: PathHistory, i: int, pts: np.ndarray, reset: np.ndarray | None):
+        """The trail point closest to unit i's rear end, searched near the last call's (the whole trail
+        the first time, for a new trail, for the environments in ``reset`` and where the windowed
+        search lost the point)."""
+        if self._trail_id != id(trail):
+            self._trail_id, self._hints, self._sat = id(trail), {}, {}
+        h = self._hints.get(i)
+        if h is None or h.shape[0] != pts.shape[0]:
+            out = trail.closest(pts)
+        else:
+            out = trail.closest(pts, h)
+            redo = np.abs(out[0]) > 5.0
+            if reset is not None:
+                redo |= reset
+            if redo.any():
+                r = np.nonzero(redo)[0]
+                full = trail.closest(pts[r], rows=r)
+                out = tuple(np.array(o) for o in out)
+                for o, f in zip(out, full):
+                    o[r] = f
+        self._hints[i] = out[3].copy()
+        return out
+
+    def hitch_velocity(self, state: State):
+        """Kinematic velocity (u_h, v_h) of each trailing unit's front coupling in that unit's frame,
+        (N, U) each (column 0 unused): propagated from the tractor, see the module docstring."""
+        p = self.params
+        N, U = state.n_envs, p.n_units
+        r = state.vel[:, :, 2]
+        uh = np.zeros((N, U))
+        vh = np.zeros((N, U))
+        u = state.vel[:, 0, 0]  # longitudinal speed of the current unit
+        # lateral velocity of the current unit at x: w0 + r (x - x0)
+        if self.noslip[0] is not None:
+            w0, x0 = np.zeros(N), self.noslip[0]
+        else:
+            w0, x0 = state.vel[:, 0, 1], np.zeros(N)
+        for k in range(1, U):
+            j = k - 1
+            wc = w0 + r[:, j] * (p.coup[:, j, C_XF] - x0)  # coupling j on unit j
+            G = state.yaw[:, j] - state.yaw[:, k]
+            c, s = np.cos(G), np.sin(G)
+            uh[:, k] = c * u - s * wc
+            vh[:, k] = s * u + c * wc
+            u = uh[:, k]
+            if self.noslip[k] is not None:  # zero sideslip at unit k's fixed axles (seed 001)
+                w0, x0 = np.zeros(N), self.noslip[k]
+            else:  # a unit whose axles all steer: rigid body from its front coupling
+                w0, x0 = vh[:, k], p.coup[:, j, C_XR]
+        return uh, vh
+
+    def _allocate(self, t_star, lim_t, w):
+        """Tangents t_a = clip(t*_a + lam, -T_a, T_a) with the shift lam chosen so that the unit's
+        yaw moment about its coupling, sum_a w_a t_a, equals the unclipped one (when reachable)."""
+        target = (w * t_star).sum(axis=1)
+        reach = (w * lim_t).sum(axis=1)
+        target = np.clip(target, -reach, reach)
+        lo = np.full(t_star.shape[0], -1.0) * (np.abs(t_star).max(axis=1) + lim_t.max(axis=1))
+        hi = -lo
+        excess = np.abs((w * t_star).sum(axis=1)) / np.maximum(reach, 1e-12)
+        level = np.clip((excess - self.sat_start) / (1.0 - self.sat_start), 0.0, 1.0)
+        sat = np.abs(t_star) > lim_t
+        if not sat.any():
+            return t_star, level
+        for _ in range(self.iterations):
+            lam = 0.5 * (lo + hi)
+            m = (w * np.clip(t_star + lam[:, None], -lim_t, lim_t)).sum(axis=1)
+            low = m < target
+            lo = np.where(low, lam, lo)
+            hi = np.where(low, hi, lam)
+        lam = np.where(sat.any(axis=1), 0.5 * (lo + hi), 0.0)
+        return np.clip(t_star + lam[:, None], -lim_t, lim_t), level
+
+    def __call__(self, state: State, trail: PathHistory, reset: np.ndarray | None = None) -> np.ndarray:
         p = self.params
         N = state.n_envs
         cmd = np.zeros((N, p.n_axles))
         if not self.axles:
             return cmd
         geo = geometry(state, p)
+        uh_all, vh_all = self.hitch_velocity(state)
+        load = state.fz.sum(axis=2)  # (N, A)
+        near = {i: self._closest(trail, i, geo["rear"][:, i], reset) for i in self.units}
+        if reset is not None:
+            for lvl in self._sat.values():
+                lvl[reset] = 0.0
         for i in self.units:
-            j = i - 1  # front coupling of unit i
-            G = state.yaw[:, j] - state.yaw[:, i]
-            c, s = np.cos(G), np.sin(G)
-            w0 = state.vel[:, j, 0]
-            if self.noslip[j] is not None:  # seed 001: zero sideslip at the leading unit's fixed axles
-                w1 = state.vel[:, j, 2] * (p.coup[:, j, C_XF] - self.noslip[j])
-            else:
-                w1 = state.vel[:, j, 1] + state.vel[:, j, 2] * p.coup[:, j, C_XF]
-            uh = c * w0 - s * w1
-            vh = s * w0 + c * w1
+            ax = self.unit_axles[i]
+            uh, vh = uh_all[:, i], vh_all[:, i]
             uh_s = np.where(np.abs(uh) < self.min_speed, np.where(uh < 0, -self.min_speed, self.min_speed), uh)
-            xh = p.coup[:, j, C_XR]
-            xF = p.unit[:, i, U_XR]
-            LF = xh - xF
-            left, theta, _, _ = trail.closest(geo["rear"][:, i])
-            chi = _wrap(theta - state.yaw[:, i]) - np.arctan(self.gain * left)
+            xh = p.coup[:, i - 1, C_XR]
+            LF = xh - p.unit[:, i, U_XR]
+            left, theta = near[i][0], near[i][1]
+            e = left.copy()
+            k = i + 1  # the unit this one tows: when its steering is saturated, meet it half-way
+            if k in near and k in self._sat and self._sat[k].shape == e.shape:
+                e += self._sat[k] * near[k][0]
+            chi = _wrap(theta - state.yaw[:, i]) - np.arctan(self.gain * e)
             vF = uh_s * np.tan(np.clip(chi, -1.2, 1.2))
             r_star = (vh - vF) / LF
-            for a in self.axles:
-                if p.axle_unit[a] != i:
-                    continue
-                xa = p.axle[:, a, A_X]
-                d = np.arctan((vh - r_star * (xh - xa)) / uh_s)
-                lim = p.axle[:, a, A_SMAX]
-                cmd[:, a] = np.clip(d, -lim, lim)
+            xa = p.axle[:, ax, A_X]
+            t_star = (vh[:, None] - r_star[:, None] * (xh[:, None] - xa)) / uh_s[:, None]
+            lim = p.axle[:, ax, A_SMAX]
+            w = (xh[:, None] - xa) * p.axle[:, ax, A_CA] * load[:, ax]
+            t, self._sat[i] = self._allocate(t_star, np.tan(lim), w)
+            cmd[:, ax] = np.arctan(t)
         return cmd
 
 

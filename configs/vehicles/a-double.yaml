@@ -94,9 +94,13 @@ units:
     rear_x_m: -6.17
     width_m: 2.55
     axles:
-      - {x_m: -1.2587, track_m: 2.05, tyre: trailer, brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1466036}
-      - {x_m: -2.5687, track_m: 2.05, tyre: trailer, brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1466036}
-      - {x_m: -3.8787, track_m: 2.05, tyre: trailer, brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1466036}
+      # seed 001 section 5: A-trailer axles steer up to 16.7, 16.7 and 23.5 deg
+      - {x_m: -1.2587, track_m: 2.05, tyre: trailer, steer_max_deg: 16.7, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1466036}
+      - {x_m: -2.5687, track_m: 2.05, tyre: trailer, steer_max_deg: 16.7, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1466036}
+      - {x_m: -3.8787, track_m: 2.05, tyre: trailer, steer_max_deg: 23.5, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1466036}
   - name: dolly
     kind: dolly
     mass_kg: 3700

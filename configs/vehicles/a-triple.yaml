@@ -87,12 +87,13 @@ units:
     rear_x_m: -6.869
     width_m: 2.5
     axles:
-      - {x_m: -2.129, track_m: 1.84, tyre: trailer, tyres_per_side: 2, brake_torque_max_Nm: 20000,
-         roll_stiffness_Nm_per_rad: 1200000}
-      - {x_m: -3.499, track_m: 1.84, tyre: trailer, tyres_per_side: 2, brake_torque_max_Nm: 20000,
-         roll_stiffness_Nm_per_rad: 1200000}
-      - {x_m: -4.869, track_m: 1.84, tyre: trailer, tyres_per_side: 2, brake_torque_max_Nm: 20000,
-         roll_stiffness_Nm_per_rad: 1200000}
+      # seed 001 section 5: A-trailer axles steer up to 16.7, 16.7 and 23.5 deg
+      - {x_m: -2.129, track_m: 1.84, tyre: trailer, tyres_per_side: 2, steer_max_deg: 16.7, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
+      - {x_m: -3.499, track_m: 1.84, tyre: trailer, tyres_per_side: 2, steer_max_deg: 16.7, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
+      - {x_m: -4.869, track_m: 1.84, tyre: trailer, tyres_per_side: 2, steer_max_deg: 23.5, steer_rate_max_dps: 30,
+         brake_torque_max_Nm: 20000, roll_stiffness_Nm_per_rad: 1200000}
   - name: dolly-1
     kind: dolly
     mass_kg: 3500
