@@ -1,22 +1,62 @@
-"""Trailer steering laws of seed 001 section 5: unsteered, and path-following.
+"""Trailer steering laws of seed 001 section 5: unsteered, and path-following, for any chain of units.
 
-Path-following (Jujnovich 2005, Cheng 2009): the follow point at the rear end of a steered unit tracks
+Seed 001's law (Jujnovich 2005, Cheng 2009): the follow point at the rear end of a steered unit tracks
 the path traced by the lead point, the tractor's fifth wheel (hitch 0). For unit i with its front
-coupling at x_h and follow point at x_F (unit frame, L_F = x_h - x_F), the hitch velocity (u_h, v_h)
-in the unit's frame is imposed by the unit ahead. The law asks for the follow point's velocity to
-point along the recorded hitch-0 path at the follow point, turned towards it by the lateral error e
-(positive left of the path):
+coupling at x_h and its rear end (follow point) at x_F in the unit's frame, L_F = x_h - x_F, and the
+velocity (u_h, v_h) of that coupling in the unit's frame, the follow point's velocity is asked to point
+along the recorded hitch-0 path at the follow point, turned towards it by the lateral error e (positive
+left of the path):
 
-    chi = theta_path - psi_i - atan(k e),        v_F = u_h tan(chi)
-    r_i* = (v_h - v_F) / L_F                     (rigid body: v(x) = v_h - r (x_h - x))
-    delta_a = atan((v_h - r_i* (x_h - x_a)) / u_h)   for every steerable axle a of the unit,
+    chi = theta_path - psi_i - atan(k e),        v_F* = u_h tan(chi)
+    r_i* = (v_h - v_F*) / L_F                     (rigid body: v(x) = v_h - r_i (x_h - x))
+    t_a* = tan(delta_a*) = (v_h - r_i* (x_h - x_a)) / u_h     for every steerable axle a of the unit,
 
-the kinematic (no tyre slip) steer angle that makes the unit yaw at r_i*. As in the seed, the hitch
-velocity is taken from the leading unit assuming no sideslip at its fixed axles (v_h = r (x_c - x_0),
-x_0 the centre of those axles; the measured velocity where the leading unit has none); this is what
-leaves the seed's small steady error, and it keeps the loop free of the fast tyre-slip feedback
-through the coupling. Each angle is clipped to
-its axle's limit (33.5 deg for dollies and B-trailers, 16.7/16.7/23.5 deg for A-trailers in seed 001).
+the kinematic (no tyre slip) steer angle that makes the unit yaw at r_i*. The seed takes the hitch
+velocity from the leading unit assuming no sideslip at its fixed axles, which keeps the loop free of
+the fast tyre-slip feedback through the coupling (and leaves the seed's small steady error, 0.13 m).
+
+As printed this does not carry over to dollies and multi-trailer chains, for two reasons:
+
+1. The unit ahead of a semitrailer towed by a dolly (or of a B-double's rear trailer) is itself steered
+   and has no fixed axles, so "zero sideslip at the leading unit's fixed axles" gives no hitch velocity.
+   Here the kinematic velocity is propagated down the chain from the tractor. On unit k, the lateral
+   velocity at x is w_k(x) = w_k0 + r_k (x - x_k0), with (w_k0, x_k0) = (0, centre of the fixed axles)
+   if unit k has fixed axles (the seed's assumption) and (v_h,k, x_h,k) if all its axles steer. Coupling
+   j = k - 1 at x_c on unit j and x_h on unit k, articulation G = psi_j - psi_k:
+
+       u_h,k = cos G u_j - sin G w_j(x_c),        v_h,k = sin G u_j + cos G w_j(x_c),
+
+   starting from u_0 (measured) and w_0(x) = r_0 (x - x_00) (no sideslip at the tractor's rear axles);
+   only measured yaw rates and geometry enter, never a steered unit's own tyre slip.
+2. The follow point of every unit is its own rear end, but the unit it tows hangs on its rear coupling
+   (a dolly's fifth wheel, a B-trailer's fifth wheel over its axle group), which sits inside the path
+   (a chord's sagitta) when the towing unit's ends are on it. The towed semitrailer must then steer its
+   rear out further, and with the A-trailer limits of seed 001 (16.7/16.7/23.5 deg) its axles saturate
+   in a 12.5 m roundabout: the printed law leaves it 0.3-1.0 m inside while the unit ahead tracks
+   exactly. Two steps fix what can be fixed:
+
+   a. Saturation: when an axle's t_a* exceeds its limit T_a, the other axles of the unit make up the
+      yaw moment about the coupling that the kinematic angles would give (linear tyres, cornering
+      stiffness C_a = coefficient x current load, lever l_a = x_h - x_a):
+
+          t_a = clip(t_a* + lam, -T_a, T_a),   lam such that  sum_a C_a l_a t_a = sum_a C_a l_a t_a*
+
+      (lam = 0 while no axle saturates: the seed's law; bisection otherwise). Its saturation level
+      s_i = clip((|sum C l t*| / sum C l T - s0) / (1 - s0), 0, 1) says how far the demand exceeds reach.
+   b. Meeting half-way: a unit that tows a steered unit k = i + 1 steers on the error
+      e_i + s_k e_k instead of e_i. When unit k is saturated (s_k = 1) the pair settles at e_i = -e_k:
+      the towing unit's rear end moves out of the path by as much as the towed unit stays inside,
+      the smallest largest error of the two that the geometry allows; with s_k = 0 it is the seed's law.
+
+What the limits allow (roundabout-450: front axle on 11.475 m, 10 km/h). With no tyre slip a unit whose
+ends lie on circles R_k (coupling) and R_e (rear end) about the centre turns about the point at
+d = (L^2 + R_k^2 - R_e^2) / (2 L) behind the coupling (L = x_h - x_F) and y = sqrt(R_k^2 - d^2) to the
+side, and axle a needs tan(delta_a) = (x_h - d - x_a) / y. The A-triple's semitrailers (kingpin 8.0-8.7 m
+ahead of the tri-axle) need 11/20/28 deg, the B-double's rear trailer (kingpin 0.9 m inside the path on
+the B-trailer's fifth wheel) 16/25/32 deg, beyond 16.7/16.7/23.5; moment allocation recovers most of it
+through tyre scrub, and meeting half-way splits the rest: steady errors of about 0.45 m (B-double lead
+and rear trailer) and 0.35 m (A-triple dolly / semitrailer pairs). The tractor-semitrailer and the
+A-double stay within 0.02 m. Each angle is clipped to its axle's limit (seed 001 section 5).
 """
 from __future__ import annotations
 
@@ -44,7 +84,7 @@ class Unsteered:
     def __init__(self, params: Params):
         self.params = params
 
-    def __call__(self, state: State, trail: PathHistory | None = None) -> np.ndarray:
+    def __call__(self, state: State, trail: PathHistory | None = None, reset=None) -> np.ndarray:
         return np.zeros((state.n_envs, self.params.n_axles))
 
 
@@ -52,7 +92,7 @@ class PathFollowing:
     name = "path-following"
 
     def __init__(self, params: Params, gain: float = 0.5, min_speed: float = 0.3, iterations: int = 40,
-                 sat_start: float = 0.9):
+                 sat_start: float = 0.9, meet: bool = True):
         self.params = params
         self.gain = gain
         self.min_speed = min_speed
@@ -68,7 +108,10 @@ class PathFollowing:
         self._hints: dict = {}
         self._trail_id = None
         self._sat: dict = {}
+        if not 0.0 <= sat_start < 1.0:
+            raise ValueError(f"sat_start must lie in [0, 1), got {sat_start!r}")
         self.sat_start = sat_start
+        self.meet = meet  # False: every unit follows its own rear end only (no meeting half-way)
 
     def reset(self) -> None:
         """Forget where each rear end was on the trail (the next call searches the whole trail)."""
@@ -170,7 +213,7 @@ class PathFollowing:
             left, theta = near[i][0], near[i][1]
             e = left.copy()
             k = i + 1  # the unit this one tows: when its steering is saturated, meet it half-way
-            if k in near and k in self._sat and self._sat[k].shape == e.shape:
+            if self.meet and k in near and k in self._sat and self._sat[k].shape == e.shape:
                 e += self._sat[k] * near[k][0]
             chi = _wrap(theta - state.yaw[:, i]) - np.arctan(self.gain * e)
             vF = uh_s * np.tan(np.clip(chi, -1.2, 1.2))
