@@ -11,7 +11,8 @@ Each is a small object built from an environment: ``ctrl = make_controller("ebs"
   tractor's drive axle when the combination folds (jack-knife) and off the trailers when they swing
   out, and a steer correction towards the route's yaw rate (ArticBrakeBend, ArticSplitBrake).
 - ``unsteered``: trailer axles straight (ArticTrailerSteer, ArticLaneChange).
-- ``path-following``: seed 001's trailer steering law (ArticTrailerSteer, ArticLaneChange).
+- ``path-following``: seed 001's trailer steering law, generalised to any chain of units
+  (``artic_env/control/trailer_steering.py``; ArticTrailerSteer, ArticLaneChange).
 """
 from __future__ import annotations
 
@@ -123,8 +124,9 @@ class Unsteered(PlainDriver):
 
 
 class PathFollowingController:
-    """Seed 001's path-following trailer steering law, as normalised actions (reads the task's state:
-    the law needs the recorded fifth-wheel path)."""
+    """Seed 001's path-following trailer steering law (generalised to any chain), as normalised actions
+    (reads the task's state: the law needs the recorded fifth-wheel path; environments that start a new
+    episode are searched on the whole trail again)."""
 
     name = "path-following"
 

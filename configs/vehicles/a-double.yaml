@@ -2,8 +2,8 @@ name: a-double
 description: >
   Swedish/European A-double (about 60 t, 32 m): 6x4 tractor, tri-axle semitrailer, converter dolly on a
   drawbar, tri-axle semitrailer; the 4-unit 6-axle vehicle of Ghandriz et al. (IEEE Access 2020). The
-  dolly axles and the second semitrailer's axles are steerable for the trailer-steering laws; with zero
-  command they are ordinary fixed axles.
+  axles of both semitrailers and of the dolly are steerable for the trailer-steering laws (seed 001: every
+  trailing unit); with zero command they are ordinary fixed axles.
 source: |
   Published (repository ToheedGh/Multitrailer-Vehicle-Simulation, file parameters.m, the parameter set of
   T. Ghandriz, B. Jacobson, P. Nilsson, L. Laine, N. Frojd, "Computationally efficient nonlinear one- and
@@ -24,8 +24,9 @@ source: |
   (0.470 MN m/rad per drive axle, 1.466 and 1.470 MN m/rad per semitrailer axle). The two dolly axles
   share their load equally (explicit group; parameters.m gives them equal static loads Fz0A). Static loads
   then follow from masses and positions: steer 7.18 t, drive tandem 10.41 t, semitrailer 1 tri 14.66 t,
-  dolly 11.32 t, semitrailer 2 tri 16.68 t. (parameters.m's Fz0A table sums to 50.1 t, not to the 60.25 t
-  of its masses, so it is not used.) Its per-wheel linear cornering stiffnesses C are fitted values
+  dolly 11.32 t, semitrailer 2 tri 16.68 t. (parameters.m's static loads Fz0A sum to 591 kN, i.e. the
+  60.25 t of its masses, but they disagree with the axle and coupling positions of the same file, so
+  the loads here are derived from the geometry instead.) Its per-wheel linear cornering stiffnesses C are fitted values
   (1.5 MN/rad on one dolly wheel) and are not used.
   Chosen where parameters.m has nothing, or where it conflicts with this schema: tractor front end 1.4 m
   ahead of the steer axle (the animation length would put the front end behind it); dolly rear end 0.55 m
@@ -36,8 +37,8 @@ source: |
   fifth-wheel roll stiffness 8 MN m/rad, sprung masses (unsprung 0.8 t steer, 1.1 t per drive axle,
   1.0 t per trailer or dolly axle), sprung roll inertias m_s (W^2 + H^2)/12 with H = 2.6 m (trailers) and
   0.5 m (dolly), roll damping, tyre radii, wheel inertias, longitudinal slip stiffness 8 and brakes: as
-  tractor-semitrailer.yaml. Dolly and semitrailer-2 steer limits from seed 001 section 5 (dolly axles
-  33.5 deg; A-trailer axles 16.7, 16.7, 23.5 deg), rate 30 deg/s, no Ackermann. max_drive_torque_Nm
+  tractor-semitrailer.yaml. Trailer steer limits from seed 001 section 5 (dolly axles 33.5 deg; A-trailer
+  axles of both semitrailers 16.7, 16.7, 23.5 deg), rate 30 deg/s, no Ackermann. max_drive_torque_Nm
   60000 N m (115 kN, about 1.9 m/s^2 at 60 t; traction-limited to about 82 kN at mu 0.8 on the 10.4 t
   drive tandem).
 max_drive_torque_Nm: 60000

@@ -3,11 +3,11 @@ description: >
   Australian triple road train (A-triple, 115.5 t GCM, 52.7 m overall): 6x4 prime mover, tri-axle
   semitrailer, tandem converter dolly, tri-axle semitrailer, tandem dolly, tri-axle semitrailer; dual tyres on
   every non-steer axle. Layout of seed 001 figure 1 (bottom): tractor, A-trailer, dolly, A-trailer, dolly,
-  A-trailer. Dolly axles and the axles of the two semitrailers behind dollies are steerable for the
+  A-trailer. The axles of every trailing unit (dollies and all three semitrailers) are steerable for the
   trailer-steering laws; with zero command they are ordinary fixed axles.
 source: |
   Layout and steer limits: seed 001 (Miao and Zong) figure 1 (bottom) and section 5: dolly axles 33.5 deg;
-  A-trailer axles 16.7, 16.7 and 23.5 deg (front to rear), here on the semitrailers behind dollies; steer
+  A-trailer axles 16.7, 16.7 and 23.5 deg (front to rear), on all three semitrailers; steer
   rate 30 deg/s (chosen), no Ackermann.
   Masses and axle loads: chosen to sit at the Australian general mass limits for a triple road train
   (steer 6.0 t, drive tandem 16.5 t, three tri-axles at 20 t, two dolly tandems at 16.5 t; GCM 115.5 t;
