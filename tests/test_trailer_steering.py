@@ -138,3 +138,47 @@ def test_trailer_steer_env_path_following_succeeds_on_every_combination(name):
     assert pf.sum() >= 9, pf
     un = episodes(name, "unsteered", 10, 100000, 500)
     assert un.sum() <= 3, un
+
+
+def no_slip_angles(unit, x_h, R_k, R_e):
+    """Steady turn without tyre slip, unit's coupling (at x_h) on radius R_k and rear end on R_e about
+    the centre: the unit turns about the point d behind the coupling and y to the side,
+    d = (L^2 + R_k^2 - R_e^2) / (2 L), y = sqrt(R_k^2 - d^2), and axle a needs
+    tan(delta_a) = (x_h - d - x_a) / y. Returns the angles (deg) and the turn centre (x, y) in the unit frame."""
+    L = x_h - unit.rear_x_m
+    d = (L ** 2 + R_k ** 2 - R_e ** 2) / (2 * L)
+    y = math.sqrt(R_k ** 2 - d ** 2)
+    return [math.degrees(math.atan((x_h - d - a.x_m) / y)) for a in unit.axles], (x_h - d, y)
+
+
+def hitch0_radius(v, R_front):
+    tr = v.units[0]
+    x_rear = float(np.mean([a.x_m for a in tr.axles if not a.steerable]))
+    R_rear = math.sqrt(R_front ** 2 - (tr.axles[0].x_m - x_rear) ** 2)
+    return math.hypot(R_rear, v.couplings[0].front_x_m - x_rear)
+
+
+def test_no_slip_steer_angles_show_which_semitrailers_the_seed_limits_can_hold_on_the_path():
+    """The docstring's argument, from geometry alone (roundabout-450: front axle on 11.475 m). The
+    tractor-semitrailer's trailer needs angles inside 16.7/16.7/23.5; the A-triple's first semitrailer
+    (kingpin 9.33 m ahead of its tri-axle) and the B-double's rear trailer (kingpin on the B-trailer's
+    fifth wheel, inside the path) need more, so their rear ends can only be held near the path by tyre
+    scrub (and the unit ahead meeting them half-way), not kinematically."""
+    R = load_scenario("roundabout-450").params["radius_m"]
+    ts = load_vehicle("tractor-semitrailer")
+    Rh = hitch0_radius(ts, R)
+    ang, _ = no_slip_angles(ts.units[1], ts.couplings[0].rear_x_m, Rh, Rh)
+    assert all(abs(d) < a.steer_max_deg for d, a in zip(ang, ts.units[1].axles)), ang
+    at = load_vehicle("a-triple")
+    Rh = hitch0_radius(at, R)
+    ang, _ = no_slip_angles(at.units[1], at.couplings[0].rear_x_m, Rh, Rh)
+    assert ang[2] > at.units[1].axles[2].steer_max_deg + 3.0 and ang[1] > at.units[1].axles[1].steer_max_deg, ang
+    bd = load_vehicle("b-double")
+    Rh = hitch0_radius(bd, R)
+    lead, rear = bd.units[1], bd.units[2]
+    ang1, (xo, yo) = no_slip_angles(lead, bd.couplings[0].rear_x_m, Rh, Rh)
+    assert all(abs(d) < a.steer_max_deg for d, a in zip(ang1, lead.axles))  # the B-trailer can track
+    R_fw = math.hypot(bd.couplings[1].front_x_m - xo, yo)  # its fifth wheel rides inside the path
+    assert 0.5 < Rh - R_fw < 1.2
+    ang2, _ = no_slip_angles(rear, bd.couplings[1].rear_x_m, R_fw, Rh)
+    assert ang2[1] > rear.axles[1].steer_max_deg + 5.0 and ang2[2] > rear.axles[2].steer_max_deg + 5.0, ang2

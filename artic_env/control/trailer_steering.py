@@ -51,9 +51,11 @@ As printed this does not carry over to dollies and multi-trailer chains, for two
 What the limits allow (roundabout-450: front axle on 11.475 m, 10 km/h). With no tyre slip a unit whose
 ends lie on circles R_k (coupling) and R_e (rear end) about the centre turns about the point at
 d = (L^2 + R_k^2 - R_e^2) / (2 L) behind the coupling (L = x_h - x_F) and y = sqrt(R_k^2 - d^2) to the
-side, and axle a needs tan(delta_a) = (x_h - d - x_a) / y. The A-triple's semitrailers (kingpin 8.0-8.7 m
-ahead of the tri-axle) need 11/20/28 deg, the B-double's rear trailer (kingpin 0.9 m inside the path on
-the B-trailer's fifth wheel) 16/25/32 deg, beyond 16.7/16.7/23.5; moment allocation recovers most of it
+side, and axle a needs tan(delta_a) = (x_h - d - x_a) / y. The tractor-semitrailer's trailer needs
+4/12/20 deg and the A-double's first semitrailer 5/13/20 deg, inside 16.7/16.7/23.5; the A-triple's
+semitrailers (kingpin 9.33 m ahead of the tri-axle centre) need 11/20/28 deg and the B-double's rear
+trailer (kingpin 0.9 m inside the path on the B-trailer's fifth wheel) 16/25/32 deg
+(tests/test_trailer_steering.py); moment allocation recovers most of it
 through tyre scrub, and meeting half-way splits the rest: steady errors of about 0.45 m (B-double lead
 and rear trailer) and 0.35 m (A-triple dolly / semitrailer pairs). The tractor-semitrailer and the
 A-double stay within 0.02 m. Each angle is clipped to its axle's limit (seed 001 section 5).
