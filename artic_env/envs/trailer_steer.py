@@ -5,7 +5,8 @@ The simulated driver steers the tractor's front axle along a route (450-degree r
 90-degree turn, S-bend or a random sequence of arcs) at 5 to 15 km/h on a road of friction 0.1 to 0.8
 with random camber and grade (seed 001 section 7). The agent steers every steerable trailer and dolly
 axle so that the rear end of each trailing unit follows the path of the tractor's fifth wheel (hitch 0).
-Works for ``tractor-semitrailer`` (default), ``b-double``, ``a-double`` and ``a-triple``.
+Works for ``tractor-semitrailer`` (default), ``b-double``, ``a-double`` and ``a-triple``; ``gymnasium.make``
+refuses a vehicle without steerable trailer axles (``car-trailer``) with a ValueError.
 
 ## Action space
 ``Box(-1, 1, (n_steered_axles,))``: the road-wheel angle of each steerable axle on a trailing unit
@@ -42,7 +43,9 @@ overrides from ``configs/envs/ArticTrailerSteer-v0.yaml`` (e.g. ``routes=["round
 runs seed 000's 6-DOF model.
 
 ## Version history
-- v0: first release.
+- v0: first release. Issue 9: the first semitrailer of ``a-double`` and ``a-triple`` steers too (seed 001:
+  every trailing unit; three more actions), and the ``path-following`` controller handles any chain
+  (``artic_env/control/trailer_steering.py``).
 """
 from __future__ import annotations
 
