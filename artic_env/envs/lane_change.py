@@ -181,9 +181,6 @@ class LaneChangeTask(ArticTask):
     final_metrics = ("rearward_amplification", "hsto_m")
 
     def setup(self):
-        if not self.trailer_steer_axles:
-            raise ValueError(f"{self.env_id}: vehicle {self.vehicle.name!r} has no steerable trailer or dolly "
-                             "axle, so there is nothing for the agent to steer")
         c = self.cfg
         self.limits = self.params.axle[:, self.trailer_steer_axles, A_SMAX]
         self.rrcu = rearmost_roll_coupled_units(self.params)
