@@ -22,28 +22,38 @@ class LearnedPolicy:
     """An SB3 model (.zip) with the observation normalisation it was trained with."""
 
     def __init__(self, path: str | os.PathLike, env):
-        from stable_baselines3 import PPO, SAC
+        try:
+            from stable_baselines3 import PPO, SAC
+        except ImportError as e:  # the train extra is missing
+            raise ValueError(f"a model controller needs stable-baselines3 (pip install 'artic-env[train]'): {e}") from e
         path = Path(path)
-        if not path.exists():
-            raise FileNotFoundError(f"no model file {path}")
+        if not path.is_file():
+            raise FileNotFoundError(f"--controller {path}: no such model file")
         self.name = path.name
         head = path.read_bytes()[:4]
         if head[:2] != b"PK":
-            raise ValueError(f"{path} is not an SB3 model zip")
+            raise ValueError(f"--controller {path}: not an SB3 model zip")
+        errors = []
         for cls in (PPO, SAC):
             try:
                 self.model = cls.load(str(path), device="cpu")
                 break
-            except Exception:  # wrong algorithm class: try the next
+            except Exception as e:  # wrong algorithm class: try the next
+                errors.append(f"{cls.__name__}: {type(e).__name__}: {e}")
                 continue
         else:
-            raise ValueError(f"{path}: could not load as PPO or SAC")
+            raise ValueError(f"--controller {path}: could not load as PPO or SAC ({'; '.join(errors)})")
         stats = None
         for cand in (path.with_name(path.stem + "_vecnormalize.pkl"), path.with_name("vecnormalize.pkl")):
             if cand.exists():
                 import pickle
-                with open(cand, "rb") as f:
-                    stats = pickle.load(f)
+                try:
+                    with open(cand, "rb") as f:
+                        stats = pickle.load(f)
+                    stats.obs_rms, stats.clip_obs, stats.epsilon  # noqa: B018  (a VecNormalize, not any pickle)
+                except Exception as e:
+                    raise ValueError(f"--controller {path}: the observation normalisation {cand} beside it cannot "
+                                     f"be read ({type(e).__name__}: {e}); restore it or remove it") from None
                 break
         self.obs_rms = stats.obs_rms if stats is not None and getattr(stats, "norm_obs", False) else None
         self.clip = stats.clip_obs if stats is not None else 10.0
@@ -51,8 +61,12 @@ class LearnedPolicy:
         want = self.model.observation_space.shape
         have = env.single_observation_space.shape
         if want != have:
-            raise ValueError(f"{path}: the model expects observations of shape {want}, the environment gives {have}"
-                             " (another vehicle or environment version?)")
+            raise ValueError(f"--controller {path}: the model expects observations of shape {want}, the environment "
+                             f"gives {have} (another vehicle or environment version?)")
+        want_a, have_a = self.model.action_space.shape, env.single_action_space.shape
+        if want_a != have_a:
+            raise ValueError(f"--controller {path}: the model gives actions of shape {want_a}, the environment takes "
+                             f"{have_a} (trained on another environment?)")
 
     def reset(self, mask=None):
         pass
@@ -65,11 +79,78 @@ class LearnedPolicy:
         return a
 
 
-def make(controller: str, env):
-    from artic_env.control.stability import make_controller
+def shipped_models() -> list[str]:
+    """Ids of the shipped models (``agents/models/ID.zip``), usable as ``--controller ID``."""
+    from artic_env._paths import model_dir
+    return sorted(p.stem for p in model_dir().glob("*.zip"))
+
+
+def model_path(controller: str) -> Path | None:
+    """The model file a controller names: a ``.zip`` path, or the id of a shipped model; None otherwise."""
     if controller.endswith(".zip"):
-        return LearnedPolicy(controller, env)
-    return make_controller(controller, env)
+        return Path(controller)
+    from artic_env._paths import model_dir
+    cand = model_dir() / f"{controller}.zip"
+    return cand if cand.is_file() else None
+
+
+class _ActionSizeCheck:
+    """A built-in controller whose first action is checked against the environment's action size."""
+
+    def __init__(self, ctrl, env, controller: str):
+        self._ctrl, self._n, self._controller = ctrl, int(np.prod(env.single_action_space.shape)), controller
+        self._env = env
+        self._env_id = getattr(getattr(env, "spec", None), "id", None) or "this environment"
+        self._checked = False
+
+    def __getattr__(self, name):
+        return getattr(self._ctrl, name)
+
+    def reset(self, mask=None):
+        return self._ctrl.reset(mask)
+
+    def __call__(self, obs):
+        a = self._ctrl(obs)
+        if not self._checked:
+            k = int(np.asarray(a).reshape(np.atleast_2d(obs).shape[0], -1).shape[1])
+            if k != self._n:
+                what = _DOES.get(self._controller, "gives")
+                raise ValueError(f"--controller {self._controller} {what} ({k} actions per step), but {self._env_id}'s "
+                                 f"action {_action_doc(self._env)}: {self._n} per step; this controller does not fit "
+                                 "this environment")
+            self._checked = True
+        return a
+
+
+_DOES = {"driver": "gives zero actions", "unsteered": "holds the trailer axles straight",
+         "path-following": "steers the trailer axles", "ebs": "modulates the brake groups",
+         "esc": "modulates the brake groups and corrects the steer"}
+
+
+def _action_doc(env) -> str:
+    """The first sentence of the "## Action space" section of the environment's module docstring."""
+    import sys
+    mod = sys.modules.get(type(getattr(env, "unwrapped", env)).__module__)
+    doc = (getattr(mod, "__doc__", None) or "")
+    _, sep, rest = doc.partition("## Action space\n")
+    if not sep:
+        return "has another size"
+    text = " ".join(rest.split("\n\n")[0].split()).replace("``", "")
+    return "is " + text.split(": ")[0].rstrip(".")
+
+
+def make(controller: str, env):
+    from artic_env.control.stability import CONTROLLERS, make_controller
+    path = model_path(controller)
+    if path is not None:
+        return LearnedPolicy(path, env)
+    if controller not in CONTROLLERS:
+        raise ValueError(f"--controller {controller!r}: unknown; built in: {', '.join(CONTROLLERS)}; shipped models: "
+                         f"{', '.join(shipped_models())}; or a model .zip path")
+    try:
+        return _ActionSizeCheck(make_controller(controller, env), env, controller)
+    except ValueError as e:
+        raise ValueError(f"--controller {controller}: {e}") from None
 
 
 def evaluate(env_id: str, controller: str, episodes: int = 100, seed: int = 0, env_kwargs: dict | None = None,

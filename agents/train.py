@@ -20,8 +20,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-ROOT = Path(__file__).resolve().parent.parent
-AGENT_CONFIG_DIR = ROOT / "configs" / "agents"
+from artic_env._paths import CONFIG_DIR
+
+AGENT_CONFIG_DIR = CONFIG_DIR / "agents"
 ALGOS = ("ppo", "sac")
 RUN_KEYS = {"n_envs", "timesteps", "normalize", "env_kwargs", "max_minutes", "eval_freq", "eval_episodes",
             "checkpoint_freq"}
@@ -105,7 +106,7 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
     total = int(timesteps if timesteps is not None else run.get("timesteps", 100_000))
     minutes = max_minutes if max_minutes is not None else run.get("max_minutes")
     env_kwargs = dict(run.get("env_kwargs") or {})
-    out = Path(out) if out else ROOT / "runs" / f"{env_id}_{algo}_s{seed}_{time.strftime('%Y%m%d-%H%M%S')}"
+    out = Path(out) if out else Path("runs") / f"{env_id}_{algo}_s{seed}_{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
     (out / "command.txt").write_text((command or " ".join(shlex.quote(a) for a in sys.argv)) + "\n")
     with open(out / "config.yaml", "w") as f:

@@ -1,16 +1,29 @@
 """Command line ``artic``:
 
-- ``artic list``: scenarios, vehicles, environments and controllers;
+- ``artic list``: scenarios, vehicles, environments, controllers and shipped models;
 - ``artic simulate SCENARIO [--vehicle V] [--set K=V]... [--csv P] [--summary P] [--plot P]``;
+- ``artic describe VEHICLE [--json P] [--unladen] [--plot P]``: masses, static axle loads, wheelbases,
+  couplings, rollover threshold estimates, a top-down drawing;
 - ``artic train ENV_ID [--algo ppo|sac] ...`` and ``artic evaluate ENV_ID --controller C ... [--set K=V]``.
+
+Bad input gives one line ``artic: error: ...`` naming the argument, and a non-zero exit status (2 for
+input, 1 for a run that failed); output paths are checked before a run starts. ``--debug`` (before or
+after the command) shows the Python traceback instead.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import textwrap
+from pathlib import Path
 
 import numpy as np
+
+
+class CliError(Exception):
+    """Bad command-line input: printed as one line, exit status 2."""
 
 
 def _jsonable(o):
@@ -25,38 +38,102 @@ def _jsonable(o):
     return o
 
 
+def _use_agg() -> None:
+    """The CLI draws to files: the non-interactive backend (never chosen on import of the library)."""
+    import matplotlib
+    matplotlib.use("Agg")
+
+
+def image_formats() -> list[str]:
+    from matplotlib.backend_bases import FigureCanvasBase
+    return sorted(FigureCanvasBase.get_supported_filetypes())
+
+
+def check_output(path: str | None, option: str, formats: list[str] | None = None) -> Path | None:
+    """Refuse an output path that cannot be written, before any work is done: a folder, a parent that is
+    a file, a folder that cannot be created or written, an image format matplotlib does not know. Creates
+    missing parent folders (the write would create them anyway)."""
+    if path is None:
+        return None
+    p = Path(path)
+    if str(path) == "" or p.is_dir():
+        raise CliError(f"{option} {path}: is a folder; give a file name")
+    if formats is not None:
+        ext = p.suffix.lower().lstrip(".")
+        if ext not in formats:
+            raise CliError(f"{option} {path}: unknown image format {p.suffix or '(no extension)'!r}; use one of "
+                           f"{', '.join('.' + f for f in formats)}")
+    parent = p.parent
+    anc = parent
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if anc.exists() and not anc.is_dir():
+        raise CliError(f"{option} {path}: {anc} is a file, not a folder")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise CliError(f"{option} {path}: cannot create the folder {parent}: {e.strerror or e}") from None
+    existed = p.exists()
+    try:
+        with open(p, "a"):
+            pass
+    except OSError as e:
+        raise CliError(f"{option} {path}: cannot write there: {e.strerror or e}") from None
+    if not existed:
+        p.unlink()
+    return p
+
+
+def _check_env_id(env_id: str) -> None:
+    from .envs import ENV_IDS
+    if env_id not in ENV_IDS:
+        raise CliError(f"unknown environment {env_id!r}; built in: {', '.join(ENV_IDS)}")
+
+
+def _wrap(text: str, indent: int, width: int = 100) -> str:
+    """A description wrapped at word boundaries, continuation lines indented under its first line."""
+    text = " ".join((text or "").split())
+    pad = " " * indent
+    return "\n".join(textwrap.wrap(text, width=width, initial_indent=pad, subsequent_indent=pad))[indent:]
+
+
 def cmd_list(args) -> int:
     from .scenarios import list_scenarios, load_scenario
     from .vehicles import list_vehicles, load_vehicle
+    w = 24
     print("scenarios:")
     for n in list_scenarios():
         sc = load_scenario(n)
-        print(f"  {n:22s} {sc.description.splitlines()[0][:90] if sc.description else ''}")
+        print(f"  {n:{w - 2}s}{_wrap(sc.description, w)}")
     print("vehicles:")
     for n in list_vehicles():
         v = load_vehicle(n)
-        print(f"  {n:22s} {v.n_units} units, {v.n_axles} axles, {v.total_mass_kg / 1000:.1f} t")
-    from .envs.base import load_env_config
+        print(f"  {n:{w - 2}s}{v.n_units} units, {v.n_axles} axles, {v.total_mass_kg / 1000:.1f} t")
     from .envs import ENV_IDS
+    from .envs.base import load_env_config
     print("environments:")
     for e in ENV_IDS:
-        print(f"  {e:22s} {load_env_config(e).get('description', '')}")
+        print(f"  {e:{w - 2}s}{_wrap(load_env_config(e).get('description', ''), w)}")
     from .control.stability import CONTROLLERS
-    print("controllers: " + ", ".join(CONTROLLERS) + " (or a model .zip)")
+    print("controllers: " + ", ".join(CONTROLLERS) + ", a shipped model id below, or a model .zip path")
+    try:
+        from artic_agents.evaluate import shipped_models
+        print("shipped models:\n" + "\n".join(f"  {m}" for m in shipped_models()))
+    except ImportError:  # pragma: no cover - artic_agents not importable
+        pass
     return 0
 
 
 def cmd_simulate(args) -> int:
-    from .scenarios import ScenarioError, load_scenario, parse_set, run, write_csv
-    from .vehicles import VehicleConfigError
-    try:
-        over = parse_set(args.set or [])
-        if args.vehicle:
-            over["vehicle"] = args.vehicle
-        sc = load_scenario(args.scenario, over)
-    except (ScenarioError, VehicleConfigError) as e:
-        print(f"artic: error: {e}", file=sys.stderr)
-        return 2
+    from .scenarios import load_scenario, parse_set, run, write_csv
+    over = parse_set(args.set or [])
+    if args.vehicle:
+        over["vehicle"] = args.vehicle
+    sc = load_scenario(args.scenario, over)
+    check_output(args.csv, "--csv")
+    check_output(args.summary, "--summary")
+    if args.plot:
+        check_output(args.plot, "--plot", image_formats())
     res = run(sc, progress=not args.quiet)
     if args.csv:
         write_csv(res.columns, args.csv)
@@ -64,6 +141,7 @@ def cmd_simulate(args) -> int:
         with open(args.summary, "w") as f:
             json.dump(_jsonable(res.summary), f, indent=2)
     if args.plot:
+        _use_agg()
         from .plot import plot_run
         plot_run(res.columns, args.plot, title=f"{sc.name} ({sc.vehicle.name})", summary=res.summary)
     s = res.summary
@@ -79,61 +157,132 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+def cmd_describe(args) -> int:
+    from .describe import describe_vehicle, format_description, plot_vehicle
+    from .vehicles import load_vehicle
+    check_output(args.json, "--json")
+    if args.plot:
+        check_output(args.plot, "--plot", image_formats())
+    v = load_vehicle(args.vehicle)
+    if args.unladen:
+        empty = [u.name for u in v.units if u.unladen is not None]
+        if not empty:
+            raise CliError(f"--unladen: {v.name} has no unladen data (units[i].unladen) for any unit")
+        v = v.with_load(0.0)
+        lacking = [u.name for u in v.units if u.unladen is None]
+    d = describe_vehicle(v)
+    if args.unladen:
+        d["unladen"] = True
+        d["units_without_unladen_data"] = lacking
+    print(format_description(d, unladen=args.unladen))
+    if args.unladen and lacking:
+        print(f"note: {', '.join(lacking)} without unladen data: described as laden")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(_jsonable(d), f, indent=2)
+    if args.plot:
+        _use_agg()
+        plot_vehicle(v, d, args.plot)
+    return 0
+
+
 def cmd_train(args) -> int:
+    _check_env_id(args.env_id)
     try:
-        from agents.train import train
-    except ImportError as e:  # pragma: no cover - the train extra is missing
-        print(f"artic: error: training needs the train extra (pip install -e '.[train]'): {e}", file=sys.stderr)
-        return 2
+        from artic_agents.train import load_hyperparameters, train
+        import stable_baselines3  # noqa: F401
+    except ImportError as e:  # the train extra is missing
+        raise CliError(f"training needs the train extra (pip install 'artic-env[train]'): {e}") from None
+    if args.timesteps is not None and args.timesteps < 1:
+        raise CliError(f"--timesteps: must be >= 1, got {args.timesteps}")
+    if args.max_minutes is not None and not args.max_minutes > 0:
+        raise CliError(f"--max-minutes: must be > 0, got {args.max_minutes}")
+    if args.seed < 0:
+        raise CliError(f"--seed: must be >= 0, got {args.seed}")
+    if args.config is not None and not Path(args.config).is_file():
+        raise CliError(f"--config {args.config}: no such file")
+    try:
+        load_hyperparameters(args.env_id, args.algo, args.config)
+    except (ValueError, TypeError, AttributeError, OSError) as e:
+        raise CliError(f"--config {args.config or '(default)'}: {e}") from None
+    if args.resume:
+        for f in ("model.zip", "vecnormalize.pkl"):
+            if not (Path(args.resume) / f).is_file():
+                raise CliError(f"--resume {args.resume}: no {f} there (a run folder of artic train)")
+    if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
+        raise CliError(f"--out {args.out}: is a file; give a folder")
+    if args.out:
+        check_output(str(Path(args.out) / "command.txt"), "--out")
+    _use_agg()
     train(args.env_id, args.algo, config=args.config, timesteps=args.timesteps, seed=args.seed, out=args.out,
           resume=args.resume, max_minutes=args.max_minutes, progress=not args.quiet,
           command="artic " + " ".join(sys.argv[1:]))
     return 0
 
 
+MAX_EVAL_EPISODES = 100_000  # episodes run side by side: one environment each
+
+
 def cmd_evaluate(args) -> int:
-    from agents.evaluate import run
-    from .scenarios import ScenarioError, parse_set
-    try:
-        env_kwargs = parse_set(args.set or [])
-        run(args.env_id, args.controller, args.episodes, args.seed, args.json, args.plot, env_kwargs=env_kwargs)
-    except (ValueError, TypeError, FileNotFoundError, ScenarioError) as e:
-        print(f"artic: error: {e}", file=sys.stderr)
-        return 2
+    from .scenarios import parse_set
+    _check_env_id(args.env_id)
+    if not 1 <= args.episodes <= MAX_EVAL_EPISODES:
+        raise CliError(f"--episodes: must be within 1..{MAX_EVAL_EPISODES}, got {args.episodes}")
+    if args.seed < 0:
+        raise CliError(f"--seed: must be >= 0, got {args.seed}")
+    check_output(args.json, "--json")
+    if args.plot:
+        check_output(args.plot, "--plot", image_formats())
+        _use_agg()
+    env_kwargs = parse_set(args.set or [])
+    from artic_agents.evaluate import run
+    run(args.env_id, args.controller, args.episodes, args.seed, args.json, args.plot, env_kwargs=env_kwargs)
     return 0
 
 
-def main(argv=None) -> int:
+def _parser() -> argparse.ArgumentParser:
+    dbg = argparse.ArgumentParser(add_help=False)
+    dbg.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                     help="show the Python traceback of an error (for developers)")
     ap = argparse.ArgumentParser(prog="artic", description="Articulated-vehicle dynamics and RL environments")
+    ap.add_argument("--debug", action="store_true", help="show the Python traceback of an error (for developers)")
     sub = ap.add_subparsers(dest="cmd", required=True)
-    p = sub.add_parser("list", help="list the built-in scenarios, vehicles, environments and controllers")
+    p = sub.add_parser("list", parents=[dbg], help="list the built-in scenarios, vehicles, environments and controllers")
     p.set_defaults(func=cmd_list)
-    p = sub.add_parser("simulate", help="run a scenario and write CSV, summary JSON and plot")
-    p.add_argument("scenario", help="scenario name (configs/scenarios/) or YAML path")
-    p.add_argument("--vehicle", help="vehicle name (configs/vehicles/) or YAML path")
+    p = sub.add_parser("simulate", parents=[dbg], help="run a scenario and write CSV, summary JSON and plot")
+    p.add_argument("scenario", help="scenario name (artic list) or YAML path")
+    p.add_argument("--vehicle", help="vehicle name (artic list) or YAML path")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scenario parameter; vehicle.<dotted.key> reaches into the vehicle")
     p.add_argument("--csv", help="write one row per sample here")
     p.add_argument("--summary", help="write the summary JSON here")
-    p.add_argument("--plot", help="write a PNG of paths, articulation, tyre forces and roll here")
+    p.add_argument("--plot", help="write a plot (.png, .pdf, .svg, ...) of paths, articulation, tyre forces and roll")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_simulate)
-    p = sub.add_parser("train", help="train PPO or SAC (stable-baselines3) on an environment")
+    p = sub.add_parser("describe", parents=[dbg],
+                       help="masses, static axle and wheel loads, wheelbases, couplings, rollover thresholds")
+    p.add_argument("vehicle", help="vehicle name (artic list) or YAML path")
+    p.add_argument("--json", help="write the description as JSON here")
+    p.add_argument("--unladen", action="store_true", help="the units with unladen data without their payload")
+    p.add_argument("--plot", help="write a top-down drawing (.png, .pdf, .svg, ...) here")
+    p.set_defaults(func=cmd_describe)
+    p = sub.add_parser("train", parents=[dbg], help="train PPO or SAC (stable-baselines3) on an environment")
     p.add_argument("env_id")
     p.add_argument("--algo", choices=("ppo", "sac"), default="ppo")
-    p.add_argument("--config", help="hyperparameter YAML (default configs/agents/ALGO.yaml)")
+    p.add_argument("--config", help="hyperparameter YAML (default: the package's configs/agents/ALGO.yaml)")
     p.add_argument("--timesteps", type=int, help="training steps (default from the config; with --resume, additional)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", help="run folder (default runs/ENV_ALGO_sSEED_TIME in the repository)")
+    p.add_argument("--out", help="run folder (default runs/ENV_ALGO_sSEED_TIME under the current folder)")
     p.add_argument("--resume", help="start from the model.zip and vecnormalize.pkl in this run folder (the new run goes to --out; "
                         "--timesteps then counts additional steps)")
     p.add_argument("--max-minutes", type=float, help="stop after this much wall time")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)
-    p = sub.add_parser("evaluate", help="evaluate controllers on a fixed set of episodes")
+    p = sub.add_parser("evaluate", parents=[dbg], help="evaluate controllers on a fixed set of episodes")
     p.add_argument("env_id")
     p.add_argument("--controller", action="append", required=True,
-                   help="driver, ebs, esc, unsteered, path-following, or a model .zip (repeatable)")
+                   help="driver, ebs, esc, unsteered, path-following, a shipped model id (artic list, e.g. "
+                        "ArticBrakeBend-v0_ppo) or a model .zip path (repeatable)")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="write the metrics here")
@@ -141,8 +290,46 @@ def main(argv=None) -> int:
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="environment keyword, e.g. model=spatial or vehicle=b-double (repeatable)")
     p.set_defaults(func=cmd_evaluate)
-    args = ap.parse_args(argv)
-    return args.func(args)
+    return ap
+
+
+def _one_line(e: BaseException) -> str:
+    return " ".join(str(e).split()) or type(e).__name__
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    debug = bool(getattr(args, "debug", False))
+    try:
+        return args.func(args)
+    except KeyboardInterrupt:
+        if debug:
+            raise
+        print("artic: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # every error a user can cause ends here as one line
+        if debug:
+            raise
+        from .roads import RouteError
+        from .scenarios import ScenarioError
+        from .vehicles import VehicleConfigError
+        try:
+            from gymnasium.error import Error as GymError
+        except ImportError:  # pragma: no cover
+            GymError = ()  # noqa: N806
+        expected = (CliError, ScenarioError, VehicleConfigError, RouteError, GymError, ValueError, TypeError,
+                    KeyError, OSError)
+        if isinstance(e, expected):
+            msg = _one_line(e)
+            if isinstance(e, KeyError):
+                msg = f"missing key {msg}"
+            elif isinstance(e, OSError) and getattr(e, "filename", None) and str(e.filename) not in msg:
+                msg = f"{e.filename}: {msg}"
+            print(f"artic: error: {msg}", file=sys.stderr)
+            return 2
+        print(f"artic: error: {type(e).__name__}: {_one_line(e)} (unexpected: run with --debug for the traceback "
+              "and please report it)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

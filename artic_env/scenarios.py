@@ -30,7 +30,7 @@ from .control.trailer_steering import STEERING_LAWS, make_trailer_steering
 from .dynamics.params import A_SMAX, U_M, build_params
 from .metrics import PathHistory, jackknife_flags, ltr, rollover_flags
 from .roads import Route, RouteError, route_from_spec
-from .vehicles import CONFIG_DIR, Vehicle, VehicleConfigError, load_vehicle, resolve_config_path
+from .vehicles import CONFIG_DIR, Vehicle, VehicleConfigError, load_vehicle, read_yaml_file, resolve_config_path
 
 SCENARIO_DIR = CONFIG_DIR / "scenarios"
 DEFAULTS_FILE = SCENARIO_DIR / "_defaults.yaml"
@@ -59,20 +59,29 @@ def list_scenarios() -> list[str]:
 
 
 def _read_yaml(p: Path) -> Any:
-    try:
-        with open(p) as f:
-            return yaml.safe_load(f)
-    except yaml.YAMLError as e:
-        raise ScenarioError(f"{p}: not valid YAML: {e}") from e
+    return read_yaml_file(p, "scenario", ScenarioError)
 
 
 def defaults() -> dict:
     return dict(_read_yaml(DEFAULTS_FILE)["params"])
 
 
+# Runner parameters whose default is null (off) but which take a number when set.
+NULLABLE_NUMBERS = ("mu_right", "speed_kmh", "initial_speed_kmh", "throttle_until_s", "brake_start_s", "brake_start_m")
+# Sizes checked before anything is allocated: the route is sampled every 0.25 m and every step keeps a row.
+MAX_ROUTE_LENGTH_M = 200_000.0
+MAX_STEPS = 200_000
+MAX_SUBSTEPS = 1000
+
+
 def _type_check(key: str, value: Any, default: Any, where: str) -> Any:
-    if default is None or value is None:
+    if value is None:
         return value
+    if default is None:
+        if key in NULLABLE_NUMBERS:
+            default = 0.0
+        else:
+            return value
     if isinstance(default, bool):
         if not isinstance(value, bool):
             raise ScenarioError(f"{where}: {key}: expected true or false, got {value!r}")
@@ -124,6 +133,8 @@ def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] 
             raise ScenarioError(f"{where}: {k}: missing required field")
     base = defaults()
     own = data["params"] or {}
+    if not isinstance(own, Mapping):
+        raise ScenarioError(f"{where}: params: expected a mapping of parameter names to values, got {own!r}")
     params = dict(base)
     for k, v in own.items():
         params[k] = _type_check(k, v, base.get(k), where) if k in base else v
@@ -136,11 +147,13 @@ def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] 
         if rest and isinstance(params.get(head), dict):  # e.g. brake_factors.unit0_axle0R=0.8
             params[head] = {**params[head], rest: v}
             continue
+        if not isinstance(k, str) or not k:
+            raise ScenarioError(f"--set: expected KEY=VALUE with a parameter name, got {k!r}")
         if k not in params:
-            raise ScenarioError(f"unknown scenario parameter {k!r} for {data['name']}; known: "
+            raise ScenarioError(f"--set: unknown scenario parameter {k!r} for {data['name']}; known: "
                                 f"{', '.join(sorted(params))} (or vehicle.<dotted key>)")
         if isinstance(params[k], dict) and "." not in k and not isinstance(v, dict):
-            raise ScenarioError(f"{k}: expected a mapping")
+            raise ScenarioError(f"--set: {k}: expected a mapping")
         params[k] = _type_check(k, v, base.get(k, own.get(k)), "--set")
     for k, choices in _CHOICES.items():
         if params.get(k) not in choices:
@@ -148,8 +161,16 @@ def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] 
     for k in ("dt", "duration_s"):
         if not params[k] > 0:
             raise ScenarioError(f"{where}: {k}: must be > 0, got {params[k]}")
-    if not (isinstance(params["substeps"], int) and params["substeps"] >= 1):
-        raise ScenarioError(f"{where}: substeps: must be an integer >= 1, got {params['substeps']!r}")
+    if params["duration_s"] / params["dt"] > MAX_STEPS:
+        raise ScenarioError(f"{where}: duration_s / dt = {params['duration_s'] / params['dt']:.3g} steps: at most "
+                            f"{MAX_STEPS} (every step keeps a row of output)")
+    if not (isinstance(params["substeps"], int) and 1 <= params["substeps"] <= MAX_SUBSTEPS):
+        raise ScenarioError(f"{where}: substeps: must be an integer within 1..{MAX_SUBSTEPS}, got {params['substeps']!r}")
+    if not isinstance(params["vehicle"], str):
+        raise ScenarioError(f"{where}: vehicle: expected a vehicle name or YAML path, got {params['vehicle']!r}")
+    if not isinstance(params["brake_factors"], Mapping):
+        raise ScenarioError(f"{where}: brake_factors: expected a mapping like {{unit0_axle0R: 0.8}}, "
+                            f"got {params['brake_factors']!r}")
     for k in ("mu", "mu_right"):
         if params[k] is not None and not (isinstance(params[k], (int, float)) and 0.05 <= params[k] <= 1.5):
             raise ScenarioError(f"{where}: {k}: must be a number within 0.05..1.5, got {params[k]!r}")
@@ -158,26 +179,80 @@ def load_scenario(name_or_path: str | os.PathLike, overrides: Mapping[str, Any] 
     unused = set(own) - set(base) - used
     if unused:
         raise ScenarioError(f"{where}: params {sorted(unused)} are neither runner parameters nor used by the route")
+    _check_route_size(route, where)
     try:
         route_from_spec(route)
     except RouteError as e:
         raise ScenarioError(f"{where}: {e}") from e
+    except (KeyError, TypeError, ValueError) as e:
+        raise ScenarioError(f"{where}: route: malformed ({type(e).__name__}: {e}); expected a list of segments "
+                            "or {segments: [...], start_xy_m: [x, y], heading_deg: h}") from e
     try:
         vehicle = load_vehicle(params["vehicle"], vehicle_over)
     except VehicleConfigError as e:
         raise ScenarioError(str(e)) from e
+    _check_brake_factors(params["brake_factors"], vehicle, where)
     return Scenario(str(data["name"]), str(data.get("description", "")), str(data.get("source", "")), params,
                     route, vehicle, where)
 
 
+def _check_route_size(route: Any, where: str) -> None:
+    """Refuse a route longer than MAX_ROUTE_LENGTH_M before it is sampled (``radius_m=1e9``)."""
+    segs = route.get("segments") if isinstance(route, Mapping) else route
+    if not isinstance(segs, (list, tuple)):
+        return  # route_from_spec names the problem
+    total = 0.0
+    for seg in segs:
+        if not isinstance(seg, Mapping) or len(seg) != 1:
+            return
+        (kind, spec), = seg.items()
+        if not isinstance(spec, Mapping):
+            return
+        try:
+            if kind == "arc":
+                total += abs(float(spec.get("radius_m", 0.0)) * math.radians(float(spec.get("angle_deg", 0.0))))
+            else:
+                total += abs(float(spec.get("length_m", 0.0)))
+        except (TypeError, ValueError):
+            return
+    if not total <= MAX_ROUTE_LENGTH_M:
+        raise ScenarioError(f"{where}: route: {total:.3g} m long; at most {MAX_ROUTE_LENGTH_M:g} m "
+                            "(it is sampled every 0.25 m)")
+
+
+def _check_brake_factors(factors: Mapping, vehicle: Vehicle, where: str) -> None:
+    """Every brake_factors key names a wheel of the vehicle and its value is within 0..1 (checked at load,
+    not at the start of the run)."""
+    import re
+    for key, val in factors.items():
+        m = re.fullmatch(r"unit(\d+)_axle(\d+)([LR])", str(key))
+        if not m:
+            raise ScenarioError(f"brake_factors.{key}: not a wheel name like unit0_axle0R (unit index, axle index "
+                                "within the unit, L or R)")
+        i, k = int(m.group(1)), int(m.group(2))
+        if i >= vehicle.n_units or k >= len(vehicle.units[i].axles):
+            axles = ", ".join(f"unit{u}: {len(x.axles)}" for u, x in enumerate(vehicle.units))
+            raise ScenarioError(f"brake_factors.{key}: no such wheel on {vehicle.name} (axles per unit: {axles})")
+        if isinstance(val, bool) or not isinstance(val, (int, float)) or not 0.0 <= val <= 1.0:
+            raise ScenarioError(f"brake_factors.{key}: must be a number within 0..1, got {val!r}")
+
+
 def parse_set(items: list[str]) -> dict:
-    """``KEY=VALUE`` strings to a dict; values are parsed as YAML scalars (numbers, true/false, ...)."""
+    """``KEY=VALUE`` strings to a dict; values are parsed as YAML scalars (numbers, including ``1e6``,
+    true/false, null, [lists], {mappings})."""
+    from ._yaml import load
     out = {}
     for it in items:
         if "=" not in it:
             raise ScenarioError(f"--set expects KEY=VALUE, got {it!r}")
         k, v = it.split("=", 1)
-        out[k.strip()] = yaml.safe_load(v)
+        if not k.strip():
+            raise ScenarioError(f"--set expects KEY=VALUE, got {it!r} (no key)")
+        try:
+            out[k.strip()] = load(v)
+        except yaml.YAMLError as e:
+            raise ScenarioError(f"--set {it}: the value is not valid YAML ({' '.join(str(e).split()[:8])} ...); "
+                                "quote strings, write lists as [1, 2]") from None
     return out
 
 
@@ -290,6 +365,23 @@ def _brake_factors(sc: Scenario, params) -> np.ndarray:
     return f
 
 
+def _compile_first(state, inputs, params, dt: float) -> None:
+    """One throw-away step before the progress bar starts, so that its ETA does not include numba's
+    compilation (first run after an install or a code change); a notice appears if that takes over 1 s."""
+    import sys
+    import threading
+    notice = threading.Timer(1.0, lambda: print("compiling the dynamics (numba, first run only; cached afterwards) ...",
+                                                file=sys.stderr, flush=True))
+    notice.daemon = True
+    notice.start()
+    try:
+        dyn.step(state, inputs, params, dt, 1)  # pure: the state is not modified
+    except dyn.NonFiniteStateError:
+        pass  # the real run reports it
+    finally:
+        notice.cancel()
+
+
 def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None) -> SimResult:
     """Run a scenario (one environment) for its full duration; returns the columns and a summary.
 
@@ -351,6 +443,7 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
 
     bar = None
     if progress:
+        _compile_first(state, inputs, params, dt)
         from tqdm import tqdm
         bar = tqdm(total=n_steps, desc=f"{sc.name}", unit="step", leave=False)
     driver.steer(state)

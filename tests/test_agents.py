@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import yaml
 
-from agents.evaluate import LearnedPolicy, evaluate, run
-from agents.train import train
+from artic_agents.evaluate import LearnedPolicy, evaluate, run
+from artic_agents.train import train
 
 TINY = {
     "ppo": {"n_envs": 4, "timesteps": 256, "n_steps": 32, "batch_size": 64, "n_epochs": 1, "eval_freq": 128,
