@@ -220,11 +220,10 @@ def print_table(results: list[dict]) -> None:
 
 
 def plot(histories: dict, path: str | os.PathLike, title: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # no pyplot: the backend stays as the caller set it
     n = len(histories)
-    fig, ax = plt.subplots(3, n, figsize=(5 * n, 11), squeeze=False)
+    fig = Figure(figsize=(5 * n, 11))
+    ax = fig.subplots(3, n, squeeze=False)
     for j, (name, hist) in enumerate(histories.items()):
         for k, h in enumerate(hist):
             xy0, xyr = np.array(h["xy0"]), np.array(h["xyr"])
@@ -240,7 +239,6 @@ def plot(histories: dict, path: str | os.PathLike, title: str) -> None:
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=80)
-    plt.close(fig)
 
 
 def run(env_id: str, controllers: list[str], episodes: int, seed: int, json_path=None, plot_path=None,

@@ -62,10 +62,9 @@ class WallClockLimit:
 
 
 def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike, title: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import csv
+
+    from matplotlib.figure import Figure  # no pyplot: the backend stays as the caller set it
     with open(monitor_csv) as f:
         next(f)  # the monitor's JSON header line
         rows = list(csv.DictReader(f))
@@ -76,7 +75,8 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
     steps = np.cumsum(data["l"])
     w = max(1, len(steps) // 50)
     kern = np.ones(w) / w
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    fig = Figure(figsize=(11, 4))
+    ax = fig.subplots(1, 2)
     ax[0].plot(steps, data["r"], ".", ms=1, alpha=0.3)
     ax[0].plot(steps[w - 1:], np.convolve(data["r"], kern, "valid"), lw=2)
     ax[0].set_xlabel("environment steps"); ax[0].set_ylabel("episode return")
@@ -87,7 +87,6 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
-    plt.close(fig)
 
 
 def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = None, seed: int = 0,

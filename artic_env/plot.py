@@ -1,14 +1,14 @@
-"""Plots of a simulation: what the seeds' figures show (paths, articulation, tyre forces, roll)."""
+"""Plots of a simulation: what the seeds' figures show (paths, articulation, tyre forces, roll).
+
+Drawn on a stand-alone ``matplotlib.figure.Figure`` (no pyplot): importing or calling this never changes
+the matplotlib backend, so inline figures in Jupyter keep working."""
 from __future__ import annotations
 
 import os
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from matplotlib.figure import Figure
 
 
 def _units(cols):
@@ -24,7 +24,8 @@ def plot_run(cols: dict, path: str | os.PathLike, title: str = "", summary: dict
     lateral tyre forces per axle, normal loads per axle side, and roll angle of each unit."""
     t = cols["t"]
     units = _units(cols)
-    fig, ax = plt.subplots(2, 3, figsize=(16, 9))
+    fig = Figure(figsize=(16, 9))
+    ax = fig.subplots(2, 3)
     a = ax[0, 0]
     for i in units:
         a.plot(cols[f"unit{i}_x"], cols[f"unit{i}_y"], lw=1.2, label=f"unit {i} CG")
@@ -73,4 +74,3 @@ def plot_run(cols: dict, path: str | os.PathLike, title: str = "", summary: dict
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=90)
-    plt.close(fig)

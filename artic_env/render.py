@@ -9,18 +9,23 @@ from .dynamics.params import A_HT, A_X, U_W, U_XF, U_XR
 
 class Renderer:
     """Draws environment ``i`` of a task to an RGB array (matplotlib, no display needed), or to a
-    window when ``human`` is true."""
+    window when ``human`` is true. The RGB path draws on a stand-alone figure with an Agg canvas and never
+    changes the matplotlib backend (inline figures in Jupyter keep working)."""
 
     def __init__(self, task, width: int = 640, height: int = 480, view_m: float = 60.0, human: bool = False):
-        import matplotlib
-        if not human:
-            matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        self.plt = plt
         self.task = task
         self.view = view_m
         self.human = human
-        self.fig = plt.figure(figsize=(width / 80, height / 80), dpi=80)
+        if human:
+            import matplotlib.pyplot as plt
+            self.plt = plt
+            self.fig = plt.figure(figsize=(width / 80, height / 80), dpi=80)
+        else:
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
+            from matplotlib.figure import Figure
+            self.plt = None
+            self.fig = Figure(figsize=(width / 80, height / 80), dpi=80)
+            FigureCanvasAgg(self.fig)
         self.ax = self.fig.add_axes([0, 0, 1, 1])
         self.trails: list = []
 
@@ -78,4 +83,5 @@ class Renderer:
         return frame
 
     def close(self):
-        self.plt.close(self.fig)
+        if self.plt is not None:
+            self.plt.close(self.fig)

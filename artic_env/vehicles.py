@@ -216,13 +216,18 @@ class FieldSpec:
     choices: tuple = ()
 
     def range_text(self) -> str:
+        """The allowed values as docs/vehicles.md shows them: [a, b], (a, b], > a, >= a, <= b or choices."""
+        def g(x: float) -> str:
+            return f"{x:g}".replace("e+0", "e").replace("e+", "e")
         if self.choices:
-            return " \\| ".join(str(c) for c in self.choices)
-        if self.lo is None and self.hi is None:
-            return ""
-        lo = "" if self.lo is None else ("(" if self.lo_open else "[") + f"{self.lo:g}"
-        hi = "" if self.hi is None else f"{self.hi:g}]"
-        return f"{lo}, {hi}"
+            return " | ".join(str(c) for c in self.choices)
+        if self.lo is not None and self.hi is not None:
+            return f"{'(' if self.lo_open else '['}{g(self.lo)}, {g(self.hi)}]"
+        if self.lo is not None:
+            return f"{'>' if self.lo_open else '>='} {g(self.lo)}"
+        if self.hi is not None:
+            return f"<= {g(self.hi)}"
+        return ""
 
 
 def _F(name, type_, unit, meaning, *, default=dataclasses.MISSING, **kw) -> FieldSpec:
