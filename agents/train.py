@@ -30,8 +30,11 @@ RUN_KEYS = {"n_envs", "timesteps", "normalize", "env_kwargs", "max_minutes", "ev
 
 def load_hyperparameters(env_id: str, algo: str, config: str | os.PathLike | None = None) -> dict:
     path = Path(config) if config else AGENT_CONFIG_DIR / f"{algo}.yaml"
+    from artic_env._yaml import load
     with open(path) as f:
-        data = yaml.safe_load(f)
+        data = load(f)
+    if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
+        raise ValueError(f"{path}: expected a mapping of environment ids to hyperparameter mappings")
     if env_id not in data:
         raise ValueError(f"{path}: no section for {env_id} (sections: {', '.join(data)})")
     return dict(data[env_id])

@@ -94,7 +94,7 @@ CASES = [
     # train
     (["train", "ArticNope-v0"], "unknown environment 'ArticNope-v0'"),
     (["train", "ArticBrakeBend-v0", "--config", "{t}/none.yaml"], "--config {t}/none.yaml: no such file"),
-    (["train", "ArticBrakeBend-v0", "--config", "{t}/a-list.yaml"], "--config {t}/a-list.yaml"),
+    (["train", "ArticBrakeBend-v0", "--config", "{t}/a-list.yaml"], "a-list.yaml: expected a mapping of environment ids"),
     (["train", "ArticBrakeBend-v0", "--timesteps", "0"], "--timesteps: must be >= 1"),
     (["train", "ArticBrakeBend-v0", "--max-minutes", "-1"], "--max-minutes: must be > 0"),
     (["train", "ArticBrakeBend-v0", "--resume", "{t}/out"], "--resume {t}/out: no model.zip"),
