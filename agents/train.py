@@ -20,8 +20,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-ROOT = Path(__file__).resolve().parent.parent
-AGENT_CONFIG_DIR = ROOT / "configs" / "agents"
+from artic_env._paths import CONFIG_DIR
+
+AGENT_CONFIG_DIR = CONFIG_DIR / "agents"
 ALGOS = ("ppo", "sac")
 RUN_KEYS = {"n_envs", "timesteps", "normalize", "env_kwargs", "max_minutes", "eval_freq", "eval_episodes",
             "checkpoint_freq"}
@@ -29,8 +30,11 @@ RUN_KEYS = {"n_envs", "timesteps", "normalize", "env_kwargs", "max_minutes", "ev
 
 def load_hyperparameters(env_id: str, algo: str, config: str | os.PathLike | None = None) -> dict:
     path = Path(config) if config else AGENT_CONFIG_DIR / f"{algo}.yaml"
+    from artic_env._yaml import load
     with open(path) as f:
-        data = yaml.safe_load(f)
+        data = load(f)
+    if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
+        raise ValueError(f"{path}: expected a mapping of environment ids to hyperparameter mappings")
     if env_id not in data:
         raise ValueError(f"{path}: no section for {env_id} (sections: {', '.join(data)})")
     return dict(data[env_id])
@@ -61,10 +65,9 @@ class WallClockLimit:
 
 
 def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike, title: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import csv
+
+    from matplotlib.figure import Figure  # no pyplot: the backend stays as the caller set it
     with open(monitor_csv) as f:
         next(f)  # the monitor's JSON header line
         rows = list(csv.DictReader(f))
@@ -75,7 +78,8 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
     steps = np.cumsum(data["l"])
     w = max(1, len(steps) // 50)
     kern = np.ones(w) / w
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    fig = Figure(figsize=(11, 4))
+    ax = fig.subplots(1, 2)
     ax[0].plot(steps, data["r"], ".", ms=1, alpha=0.3)
     ax[0].plot(steps[w - 1:], np.convolve(data["r"], kern, "valid"), lw=2)
     ax[0].set_xlabel("environment steps"); ax[0].set_ylabel("episode return")
@@ -86,7 +90,6 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
-    plt.close(fig)
 
 
 def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = None, seed: int = 0,
@@ -105,7 +108,7 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
     total = int(timesteps if timesteps is not None else run.get("timesteps", 100_000))
     minutes = max_minutes if max_minutes is not None else run.get("max_minutes")
     env_kwargs = dict(run.get("env_kwargs") or {})
-    out = Path(out) if out else ROOT / "runs" / f"{env_id}_{algo}_s{seed}_{time.strftime('%Y%m%d-%H%M%S')}"
+    out = Path(out) if out else Path("runs") / f"{env_id}_{algo}_s{seed}_{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
     (out / "command.txt").write_text((command or " ".join(shlex.quote(a) for a in sys.argv)) + "\n")
     with open(out / "config.yaml", "w") as f:
