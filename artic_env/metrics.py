@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 
 from .dynamics import T_FZQS, State, articulation
+from .dynamics.common import side_lifted, wrap_angle_jit
 from .dynamics.params import Params
 from .roads import closest_on_polyline
 
@@ -113,13 +114,7 @@ def ltr(state: State, params: Params) -> np.ndarray:
 
 def rollover_flags(state: State, params: Params) -> np.ndarray:
     """(N, U) bool: every wheel of one side of the unit has lifted (quasi-static load <= 0)."""
-    fz = state.tyre[..., T_FZQS]
-    U = params.n_units
-    out = np.zeros((state.n_envs, U), bool)
-    for i in range(U):
-        m = params.axle_unit == i
-        out[:, i] = (fz[:, m, 0] <= 0).all(axis=1) | (fz[:, m, 1] <= 0).all(axis=1)
-    return out
+    return side_lifted(state.tyre[..., T_FZQS], params.axle_unit)
 
 
 def jackknife_flags(state: State, threshold_deg: float) -> np.ndarray:
@@ -131,11 +126,6 @@ def jackknife_flags(state: State, threshold_deg: float) -> np.ndarray:
 def _seg_heading(buf, n, k, count):
     k = min(max(k, 0), max(count - 2, 0))
     return math.atan2(buf[n, k + 1, 1] - buf[n, k, 1], buf[n, k + 1, 0] - buf[n, k, 0])
-
-
-@njit(cache=True, error_model="numpy")
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @njit(cache=True, error_model="numpy")
@@ -155,10 +145,10 @@ def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
         c = count[n]
         hj = _seg_heading(buf, n, bj, c)
         if bt < 0.5:
-            heading[n] = hj + (bt - 0.5) * _wrap(hj - _seg_heading(buf, n, bj - 1, c))
+            heading[n] = hj + (bt - 0.5) * wrap_angle_jit(hj - _seg_heading(buf, n, bj - 1, c))
         else:
-            heading[n] = hj + (bt - 0.5) * _wrap(_seg_heading(buf, n, bj + 1, c) - hj)
-        dh = _wrap(_seg_heading(buf, n, bj + look, c) - _seg_heading(buf, n, bj - look, c))
+            heading[n] = hj + (bt - 0.5) * wrap_angle_jit(_seg_heading(buf, n, bj + 1, c) - hj)
+        dh = wrap_angle_jit(_seg_heading(buf, n, bj + look, c) - _seg_heading(buf, n, bj - look, c))
         turn[n] = (1.0 if dh > 0 else -1.0) if abs(dh) > 1e-3 else 1.0
         idx[n] = bj
     return left, heading, turn, idx

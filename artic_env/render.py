@@ -4,7 +4,6 @@ from __future__ import annotations
 import numpy as np
 
 from . import dynamics as dyn
-from .dynamics.params import A_HT, A_X, U_W, U_XF, U_XR
 
 
 class Renderer:
@@ -49,7 +48,7 @@ class Renderer:
             ax.plot(tr[:, u, 0], tr[:, u, 1], lw=0.8, color=f"C{u}", alpha=0.7)
         for u in range(p.n_units):
             c, s = np.cos(st.yaw[i, u]), np.sin(st.yaw[i, u])
-            xf, xr, w = p.unit[i, u, U_XF], p.unit[i, u, U_XR], p.unit[i, u, U_W] / 2
+            xf, xr, w = p.unit_field("xf")[i, u], p.unit_field("xr")[i, u], p.unit_field("w")[i, u] / 2
             box = np.array([[xf, w], [xr, w], [xr, -w], [xf, -w], [xf, w]])
             wx = geo["cg"][i, u, 0] + c * box[:, 0] - s * box[:, 1]
             wy = geo["cg"][i, u, 1] + s * box[:, 0] + c * box[:, 1]
@@ -58,9 +57,10 @@ class Renderer:
         for a in range(p.n_axles):
             u = p.axle_unit[a]
             c, s = np.cos(st.yaw[i, u]), np.sin(st.yaw[i, u])
-            for side, y in ((0, p.axle[i, a, A_HT]), (1, -p.axle[i, a, A_HT])):
+            ht = p.axle_field("ht")[i, a]
+            for side, y in ((0, ht), (1, -ht)):
                 d = st.steer[i, a]
-                x0, y0 = p.axle[i, a, A_X], y
+                x0, y0 = p.axle_field("x")[i, a], y
                 seg = np.array([[x0 + 0.5 * np.cos(d), y0 + 0.5 * np.sin(d)], [x0 - 0.5 * np.cos(d), y0 - 0.5 * np.sin(d)]])
                 wx = geo["cg"][i, u, 0] + c * seg[:, 0] - s * seg[:, 1]
                 wy = geo["cg"][i, u, 1] + s * seg[:, 0] + c * seg[:, 1]

@@ -27,7 +27,7 @@ import yaml
 from . import dynamics as dyn
 from .control.driver import BrakeProfile, Driver, DriverGains
 from .control.trailer_steering import STEERING_LAWS, make_trailer_steering
-from .dynamics.params import A_SMAX, U_M, build_params
+from .dynamics.params import build_params
 from .metrics import PathHistory, jackknife_flags, ltr, rollover_flags
 from .roads import Route, RouteError, route_from_spec
 from .vehicles import CONFIG_DIR, Vehicle, VehicleConfigError, load_vehicle, resolve_config_path
@@ -310,7 +310,7 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
     u0 = (p["initial_speed_kmh"] / 3.6) if p["initial_speed_kmh"] is not None else (u_target or 0.0)
     # place the front axle centre at the start of the route, heading along it
     xy0, h0, _ = route.at(0.0)
-    x_front = params.axle[0, 0, dyn.params.A_X]
+    x_front = params.axle_field("x")[0, 0]
     start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
     state = dyn.initial_state(params, speed=u0, yaw=float(h0), x=start[0], y=start[1])
     gains = DriverGains(preview_m=p["driver_preview_m"], lateral_gain=p["driver_lateral_gain"],
@@ -323,7 +323,7 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
     geo = dyn.geometry(state, params)
     trail.reset(geo["hitch"][:, 0] if params.n_couplings else geo["cg"][:, 0], state.yaw[:, 0])
     profile = BrakeProfile(float(p["brake_level"]), float(p["brake_ramp_s"]), _brake_factors(sc, params))
-    steer_units0 = [a for a in range(params.n_axles) if params.axle_unit[a] == 0 and params.axle[0, a, A_SMAX] > 0]
+    steer_units0 = [a for a in range(params.n_axles) if params.axle_unit[a] == 0 and params.axle_field("smax")[0, a] > 0]
     n_steps = int(round(p["duration_s"] / dt))
     rows: list[dict] = []
     brake_t0 = None
@@ -375,7 +375,7 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
                 inputs.drive[:] = 0.0
                 inputs.brake[:] = profile.torque(params, np.array([t - brake_t0]))
             elif p["throttle_until_s"] is not None and t < p["throttle_until_s"]:
-                inputs.drive[:] = params.misc[:, dyn.params.M_MAXDRIVE] * float(p["throttle"])
+                inputs.drive[:] = params.misc_field("maxdrive") * float(p["throttle"])
                 inputs.brake[:] = 0.0
             else:
                 if cruise_ref is None:

@@ -7,8 +7,7 @@ from scipy.integrate import solve_ivp
 
 from artic_env.dynamics import (G, Inputs, NonFiniteStateError, build_params, initial_state, static_loads, step,
                                 articulation, T_FX, T_FY, T_FZ)
-from artic_env.dynamics import yawroll
-from artic_env.dynamics.params import A_X
+from artic_env.dynamics import common, yawroll
 from artic_env.vehicles import load_vehicle, list_vehicles
 
 from conftest import tractor_only
@@ -302,7 +301,7 @@ def test_sliding_wheel_without_brake_spins_up_to_rolling_within_a_step():
     s = initial_state(p, speed=2.25)
     s.omega[:] = 0.8 * s.omega
     s = step(s, Inputs.zeros(p), p)
-    rolling = s.vel[0, p.axle_unit, 0] / p.axle[0, :, 2]  # u / R per axle
+    rolling = s.vel[0, p.axle_unit, 0] / p.axle_field("r")[0]  # u / R per axle
     np.testing.assert_allclose(s.omega[0], np.repeat(rolling[:, None], 2, axis=1), rtol=0.01)
     s2 = step(s, Inputs.zeros(p), p)
     np.testing.assert_allclose(s2.omega, s.omega, rtol=0.005)
@@ -337,15 +336,14 @@ def test_closed_form_wheel_update_solves_the_backward_euler_equation(model):
         mu = rng.uniform(0.2, 1.0)
         tdrive = rng.choice([0.0, rng.uniform(-3000, 6000)])
         tb = rng.choice([0.0, rng.uniform(0, 20000)])
-        fx0, fy0 = yawroll._wheel_eval(om, u, v, R, fz, mu, cs, ca, vlow, model)
-        x, fx, fy = yawroll._wheel_implicit(om, tdrive, tb, fx0, fy0, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
-        xb, fxb, fyb = yawroll._wheel_bracketed(om, tdrive, tb, fx0, fy0, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
-        assert (x, fx, fy) == yawroll._wheel_update(om, tdrive, tb, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
+        fx0, fy0 = common.wheel_eval(om, u, v, R, fz, mu, cs, ca, vlow, model)
+        x, fx, fy = common.wheel_update(om, tdrive, tb, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
+        xb, fxb, fyb = common.wheel_bracketed(om, tdrive, tb, fx0, fy0, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)
         tq = tdrive - tb if om > 0 else tdrive + tb
-        ok = yawroll._wheel_linear(om, tq, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)[0]
+        ok = common.wheel_linear(om, tq, u, v, R, Iw, h, fz, mu, cs, ca, vlow, model)[0]
         if ok:
             used += 1
-            assert (fx, fy) == yawroll._wheel_eval(x, u, v, R, fz, mu, cs, ca, vlow, model)
+            assert (fx, fy) == common.wheel_eval(x, u, v, R, fz, mu, cs, ca, vlow, model)
             residual = Iw * (x - om) - h * (tq - R * fx)
             assert abs(residual) < 1e-9 * h * (abs(tq) + R * abs(fx) + 1.0) + 1e-12 * Iw * abs(om)
             # the iterative solver stops at its tolerance or after 6 steps: the closed form is never worse
@@ -364,7 +362,7 @@ def test_wheel_steer_cosines_match_the_angles():
     A = ax.shape[0]
     for d in np.radians([-30.0, -4.0, -1e-8, 0.0, 1e-8, 0.3, 4.0, 30.0]):
         dw, cw, sw = np.zeros((A, 2)), np.ones((A, 2)), np.zeros((A, 2))
-        yawroll._wheel_steer(np.full(A, d), ax, A, dw, cw, sw)
+        common.wheel_steer(np.full(A, d), ax, A, dw, cw, sw)
         np.testing.assert_allclose(cw, np.cos(dw), rtol=0, atol=1e-15)
         np.testing.assert_allclose(sw, np.sin(dw), rtol=0, atol=1e-15)
         if d != 0.0:

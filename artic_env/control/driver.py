@@ -23,12 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..dynamics import State, geometry, static_loads
-from ..dynamics.params import A_R, A_TBMAX, A_X, G, Params
+from ..dynamics.common import wrap_angle
+from ..dynamics.params import G, Params
 from ..roads import Route, RouteBatch
-
-
-def _wrap(a):
-    return (a + np.pi) % (2 * np.pi) - np.pi
 
 
 @dataclass
@@ -54,7 +51,7 @@ class Driver:
         self.mass = params.total_mass()
         self.static_fz = static_loads(params)
         drive_axles = [k for k, (_, _, a) in enumerate(params.vehicle.axle_list) if a.driven]
-        self.drive_R = params.axle[:, drive_axles[0], A_R]
+        self.drive_R = params.axle_field("r")[:, drive_axles[0]]
         self.last = None
 
     def reset(self, state: State, mask=None, front_axle=None) -> None:
@@ -85,7 +82,7 @@ class Driver:
         g = self.gains
         u = state.vel[:, 0, 0]
         e = -proj.lateral  # positive when the vehicle is right of the route
-        delta = g.heading_gain * _wrap(proj.heading - state.yaw[:, 0]) + np.arctan(
+        delta = g.heading_gain * wrap_angle(proj.heading - state.yaw[:, 0]) + np.arctan(
             g.lateral_gain * e / (np.abs(u) + g.soft_speed))
         self.last = proj
         return delta, proj
@@ -107,8 +104,8 @@ class Driver:
 def service_brake(params: Params, static_fz: np.ndarray, decel: np.ndarray) -> np.ndarray:
     """Brake torque per wheel side for a deceleration demand (N,) m/s^2, distributed in proportion to
     each wheel's static load (ideal distribution), limited by each brake's capacity."""
-    T = (np.asarray(decel, float)[:, None, None] / G) * static_fz * params.axle[:, :, A_R][:, :, None]
-    return np.minimum(T, params.axle[:, :, A_TBMAX][:, :, None])
+    T = (np.asarray(decel, float)[:, None, None] / G) * static_fz * params.axle_field("r")[:, :, None]
+    return np.minimum(T, params.axle_field("tbmax")[:, :, None])
 
 
 @dataclass
@@ -123,4 +120,4 @@ class BrakeProfile:
     def torque(self, params: Params, elapsed: np.ndarray) -> np.ndarray:
         ramp = np.clip(np.asarray(elapsed, float) / max(self.ramp_s, 1e-9), 0.0, 1.0)
         ramp = np.where(np.asarray(elapsed) >= 0, ramp, 0.0)
-        return (self.level * ramp)[:, None, None] * params.axle[:, :, A_TBMAX][:, :, None] * self.factors[None]
+        return (self.level * ramp)[:, None, None] * params.axle_field("tbmax")[:, :, None] * self.factors[None]

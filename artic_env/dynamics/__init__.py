@@ -19,9 +19,10 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import njit
 
-from .params import (A_R, A_X, C_XF, C_XR, G, MODELS, SU_H, Params, U_XF, U_XR, build_params)
+from .params import (A_X, C_XF, C_XR, G, MODELS, Params, U_XF, U_XR, build_params)
 from . import spatial, yawroll
-from .yawroll import NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP
+from .common import (NT, OMEGA_LIMIT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, VEL_LIMIT, all_within, first_non_finite,
+                     side_lifted, wrap_angle)
 
 DEFAULT_DT = 0.05
 DEFAULT_SUBSTEPS = 10
@@ -137,12 +138,12 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
         omega=np.zeros((N, A, 2)), steer=np.zeros((N, A)), fz=static_loads(params),
         tyre=np.zeros((N, A, 2, NT)), hitch=np.zeros((N, max(C, 0), 2)), acc=np.zeros((N, U, 2)))
     st.vel[:, :, 0] = speed[:, None]
-    st.omega[:] = (speed[:, None] / params.axle[:, :, A_R])[:, :, None]
+    st.omega[:] = (speed[:, None] / params.axle_field("r"))[:, :, None]
     st.tyre[..., T_FZQS] = st.fz
     st.tyre[..., T_FZ] = st.fz
     if params.model == "spatial":
         cg = unit_positions(st, params)
-        xyz = np.concatenate([cg, params.sunit[:, :, SU_H][:, :, None]], axis=2)
+        xyz = np.concatenate([cg, params.sunit[:, :, spatial.SU_H][:, :, None]], axis=2)
         euler = np.zeros((N, U, 3))
         euler[:, :, 2] = st.yaw
         w6 = np.zeros((N, U, 6))
@@ -153,20 +154,10 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
 
 
 @njit(cache=True)
-def _within(a, limit):
-    """Every entry of the 1-D array ``a`` finite with magnitude <= ``limit`` (no temporaries)."""
-    for k in range(a.size):
-        v = a[k]
-        if not (math.isfinite(v) and abs(v) <= limit):
-            return False
-    return True
-
-
-@njit(cache=True)
 def _state_ok(pos, yaw, roll, vel, omega, fz, tyre, hitch):
     """True when ``first_non_finite`` would find nothing (same tests, one pass, no allocation)."""
-    return (_within(pos, np.inf) and _within(yaw, np.inf) and _within(roll, np.inf) and _within(vel, 1e3)
-            and _within(omega, 1e4) and _within(fz, np.inf) and _within(tyre, np.inf) and _within(hitch, np.inf))
+    return (all_within(pos) and all_within(yaw) and all_within(roll) and all_within(vel, VEL_LIMIT)
+            and all_within(omega, OMEGA_LIMIT) and all_within(fz) and all_within(tyre) and all_within(hitch))
 
 
 def check_inputs(inputs: Inputs, params: Params) -> None:
@@ -175,7 +166,7 @@ def check_inputs(inputs: Inputs, params: Params) -> None:
                              ("brake", inputs.brake, (N, A, 2))):
         if np.shape(arr) != shape:
             raise ValueError(f"inputs.{name} has shape {np.shape(arr)}, expected {shape}")
-        if isinstance(arr, np.ndarray) and arr.dtype == np.float64 and _within(arr.ravel(), np.inf):
+        if isinstance(arr, np.ndarray) and arr.dtype == np.float64 and all_within(arr.ravel()):
             continue
         ok = np.isfinite(arr)
         if not ok.all():
@@ -232,10 +223,7 @@ def _capsized(s: "SpatialState", before, n: int) -> bool:
 
 
 def _update_lift(s: "SpatialState", axle_unit, dt: float) -> None:
-    for i in range(s.lifted_s.shape[1]):
-        fz = s.fz[:, np.asarray(axle_unit) == i]
-        side = (fz[:, :, 0] <= 0).all(axis=1) | (fz[:, :, 1] <= 0).all(axis=1)
-        s.lifted_s[:, i] = np.where(side, s.lifted_s[:, i] + dt, 0.0)
+    s.lifted_s[:] = np.where(side_lifted(s.fz, axle_unit), s.lifted_s + dt, 0.0)
 
 
 def check_finite(s: State, before: State | None = None) -> None:
@@ -244,7 +232,7 @@ def check_finite(s: State, before: State | None = None) -> None:
     if spatial_ok and _state_ok(s.pos.ravel(), s.yaw.ravel(), s.roll.ravel(), s.vel.ravel(), s.omega.ravel(),
                                 s.fz.ravel(), s.tyre.ravel(), s.hitch.ravel()):
         return  # the common case; otherwise locate the first bad entry for the message
-    n, q = yawroll.first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
+    n, q = first_non_finite(s.pos, s.yaw, s.roll, s.vel, s.omega, s.fz, s.tyre, s.hitch)
     if isinstance(s, SpatialState):
         bad = (np.abs(s.euler[:, :, :2]) > TIPPED_RAD).any(axis=(1, 2)) | ~np.isfinite(s.xyz).all(axis=(1, 2))
         if bad.any() and (n < 0 or int(np.argmax(bad)) <= n):
@@ -274,10 +262,10 @@ def unit_positions(state: State, params: Params, cos_yaw=None, sin_yaw=None) -> 
     out = np.empty((N, U, 2))
     out[:, 0] = state.pos
     for j in range(U - 1):
-        xf = params.coup[:, j, C_XF]
+        xf = params.coupling_field("xf")[:, j]
         hx = out[:, j, 0] + c[:, j] * xf
         hy = out[:, j, 1] + s[:, j] * xf
-        xr = params.coup[:, j, C_XR]
+        xr = params.coupling_field("xr")[:, j]
         out[:, j + 1, 0] = hx - c[:, j + 1] * xr
         out[:, j + 1, 1] = hy - s[:, j + 1] * xr
     return out
@@ -335,8 +323,7 @@ def geometry(state: State, params: Params) -> dict:
 
 def articulation(state: State) -> np.ndarray:
     """Articulation angle of each coupling, yaw of the leading unit minus the trailing, wrapped (N, C)."""
-    d = state.yaw[:, :-1] - state.yaw[:, 1:]
-    return (d + np.pi) % (2 * np.pi) - np.pi
+    return wrap_angle(state.yaw[:, :-1] - state.yaw[:, 1:])
 
 
 __all__ = ["State", "SpatialState", "Inputs", "Params", "build_params", "initial_state", "step", "static_loads", "geometry",

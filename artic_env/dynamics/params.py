@@ -2,13 +2,24 @@
 
 All environments of one batch share the vehicle's topology (units, axles, couplings); every number
 may differ per environment (mass, load, inertia, friction, ...: domain randomisation). Arrays have
-the environment index as first axis. Field indices are the module constants ``U_*``, ``A_*``,
-``C_*`` and ``M_*``; the numba kernels read them as compile-time constants.
+the environment index as first axis.
+
+Packed rows
+-----------
+Each kind of packed row (``unit``, ``axle``, ``coup``, ``misc``, the spatial model's ``sunit`` and
+``swheel``, the support solver ``usup``) is declared once, as a :class:`RowLayout`: an ordered table of
+:class:`Field` (name, SI unit, default, and the vehicle-schema field it comes from). From that table
+follow the index constants (``U_*``, ``A_*``, ``C_*``, ``M_*``, ``SU_*``, ``SW_*``, ``SUP_*``: the field
+name in capitals behind the layout's prefix), which the numba kernels read as compile-time constants;
+the row width (``NU``, ``NA``, ``NC``, ``NM``, ``NSU``, ``NSW``, ``NSUP``); and the row filling
+(:meth:`RowLayout.pack` takes each field from its schema source, or from an explicit value for a
+derived field, or its default, and refuses unknown or missing names). Code outside the kernels reads
+a field by name: ``params.axle_field("tbmax")`` is the (N, A) array of every brake's capacity.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields as dc_fields
 
 import numpy as np
 
@@ -16,32 +27,176 @@ from ..vehicles import Vehicle, axle_groups
 
 G = 9.81
 
-# unit fields
-U_M, U_MS, U_IZZ, U_IXX, U_IXZ, U_H, U_HS, U_HRC, U_CROLL, U_KROLL, U_XF, U_XR, U_W = range(13)
-NU = 13
-# axle fields (per axle; forces and torques per side)
-(A_X, A_HT, A_R, A_IW, A_TBMAX, A_CA, A_CS, A_KROLL, A_HRC, A_SMAX, A_SRATE, A_ACKL, A_DRIVE,
- A_XS, A_NT) = range(15)
-NA = 15
-# coupling fields
-C_XF, C_XR, C_Z, C_KROLL, C_VERT, C_SVERT = range(6)
-NC = 6  # C_SVERT: the spatial model's joint carries vertical force (a fifth wheel or ball; a drawbar only
-        # when the trailing unit has a single axle position and needs it for pitch)
-# misc per environment
-M_GRADE, M_CAMBER, M_VLOW, M_TAUFZ, M_MAXDRIVE, M_MAXPOWER = range(6)
-NM = 6
+
+@dataclass(frozen=True)
+class Field:
+    """One column of a packed row.
+
+    ``source`` is where :meth:`RowLayout.pack` takes the value from: ``"obj.attr"`` reads attribute
+    ``attr`` of the source object ``obj`` (e.g. ``"axle.x_m"``: the vehicle schema's ``Axle.x_m``);
+    ``"derived: ..."`` says how the builder computes it (the builder passes the value); ``"default"``
+    takes ``default`` unless the builder passes a value."""
+
+    name: str
+    unit: str
+    source: str
+    doc: str = ""
+    default: float | None = None
+
+    @property
+    def attr(self) -> tuple[str, str] | None:
+        if self.source.startswith(("derived", "default")):
+            return None
+        obj, _, attr = self.source.partition(".")
+        return obj, attr
+
+
+class RowLayout:
+    """An ordered table of :class:`Field` for one kind of packed row: indices, width, filling."""
+
+    def __init__(self, kind: str, prefix: str, width_name: str, fields: tuple[Field, ...]):
+        names = [f.name for f in fields]
+        if len(set(names)) != len(names):
+            raise ValueError(f"{kind} row: duplicate field names")
+        self.kind, self.prefix, self.width_name, self.fields = kind, prefix, width_name, tuple(fields)
+        self._index = {n: i for i, n in enumerate(names)}
+
+    @property
+    def width(self) -> int:
+        return len(self.fields)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in self.fields)
+
+    def index(self, name: str) -> int:
+        try:
+            return self._index[name]
+        except KeyError:
+            raise KeyError(f"{self.kind} row has no field {name!r}; fields: {', '.join(self.names)}") from None
+
+    def constant(self, name: str) -> str:
+        """The module constant naming the index of field ``name`` (``"tbmax"`` -> ``"A_TBMAX"``)."""
+        return self.prefix + name.upper()
+
+    def constants(self) -> dict[str, int]:
+        out = {self.constant(f.name): i for i, f in enumerate(self.fields)}
+        out[self.width_name] = self.width
+        return out
+
+    def pack(self, sources: dict | None = None, **values) -> np.ndarray:
+        """One row: each field from ``values`` if given there, else from its schema source in ``sources``
+        (``{"axle": axle, "tyre": tyre, ...}``), else its default. Unknown names and fields left without a
+        value raise."""
+        unknown = set(values) - set(self._index)
+        if unknown:
+            raise KeyError(f"{self.kind} row has no field(s) {sorted(unknown)}")
+        row = np.empty(self.width)
+        for i, f in enumerate(self.fields):
+            if f.name in values:
+                v = values[f.name]
+            elif f.attr is not None and sources is not None and f.attr[0] in sources:
+                v = getattr(sources[f.attr[0]], f.attr[1])
+            elif f.default is not None:
+                v = f.default
+            else:
+                raise ValueError(f"{self.kind} row: no value for field {f.name!r} ({f.source})")
+            row[i] = float(v)
+        return row
+
+    def describe(self) -> str:
+        """The table as text (name, unit, default, source)."""
+        return "\n".join(f"{self.constant(f.name):12s} {f.unit:10s} {'' if f.default is None else f.default!s:8s} "
+                         f"{f.source}" for f in self.fields)
+
+
+UNIT_ROW = RowLayout("unit", "U_", "NU", (
+    Field("m", "kg", "unit.mass_kg"),
+    Field("ms", "kg", "unit.sprung_mass_kg"),
+    Field("izz", "kg m^2", "unit.yaw_inertia_kgm2"),
+    Field("ixx", "kg m^2", "derived: roll_inertia_kgm2 + m_s h_s^2", "sprung roll inertia about the roll axis"),
+    Field("ixz", "kg m^2", "unit.roll_yaw_product_kgm2"),
+    Field("h", "m", "unit.cg_height_m"),
+    Field("hs", "m", "derived: cg_height_m - roll_centre_height_m", "CG height above the roll axis"),
+    Field("hrc", "m", "unit.roll_centre_height_m"),
+    Field("croll", "N m s/rad", "unit.roll_damping_Nms_per_rad"),
+    Field("kroll", "N m/rad", "unit.roll_stiffness_Nm_per_rad", "sum of the axles' roll stiffnesses"),
+    Field("xf", "m", "unit.front_x_m"),
+    Field("xr", "m", "unit.rear_x_m"),
+    Field("w", "m", "unit.width_m"),
+))
+
+AXLE_ROW = RowLayout("axle", "A_", "NA", (  # per axle; forces and torques per side
+    Field("x", "m", "axle.x_m"),
+    Field("ht", "m", "derived: track_m / 2", "half track"),
+    Field("r", "m", "tyre.radius_m"),
+    Field("iw", "kg m^2", "derived: wheel_inertia_kgm2 * tyres_per_side", "spin inertia of one side"),
+    Field("tbmax", "N m", "axle.brake_torque_max_Nm", "brake capacity of one side"),
+    Field("ca", "1/rad", "tyre.cornering_coeff_per_rad"),
+    Field("cs", "1", "tyre.longitudinal_coeff"),
+    Field("kroll", "N m/rad", "axle.roll_stiffness_Nm_per_rad"),
+    Field("hrc", "m", "derived: roll_centre_height_m, else the unit's"),
+    Field("smax", "rad", "derived: radians(steer_max_deg)", "0: not steerable"),
+    Field("srate", "rad/s", "derived: radians(steer_rate_max_dps)"),
+    Field("ackl", "m", "derived: |x - mean x of the fixed axles| if ackermann else 0", "Ackermann wheelbase"),
+    Field("drive", "1", "derived: 0.5 / number of driven axles if driven else 0", "share of the drive torque per side"),
+    Field("xs", "m", "derived: centre of the axle's load-sharing group", "support position of the load solver"),
+    Field("nt", "1", "axle.tyres_per_side"),
+))
+
+COUPLING_ROW = RowLayout("coupling", "C_", "NC", (
+    Field("xf", "m", "coupling.front_x_m", "joint on the leading unit"),
+    Field("xr", "m", "coupling.rear_x_m", "joint on the trailing unit"),
+    Field("z", "m", "coupling.height_m"),
+    Field("kroll", "N m/rad", "coupling.roll_stiffness_Nm_per_rad"),
+    Field("vert", "1", "derived: 1 if carries_load else 0", "the yaw-roll model's joint carries vertical load"),
+    # the spatial model's joint carries vertical force (a fifth wheel or ball; a drawbar only when the trailing
+    # unit has a single axle position and needs it for pitch)
+    Field("svert", "1", "derived: carries_load or one axle position on the trailing unit"),
+))
+
+MISC_ROW = RowLayout("misc", "M_", "NM", (  # per environment
+    Field("grade", "rad", "default", "road grade, positive uphill", 0.0),
+    Field("camber", "rad", "default", "road camber, positive falling to the right", 0.0),
+    Field("vlow", "m/s", "default", "slip denominators never fall below this (low-speed regularisation)", 0.5),
+    Field("taufz", "s", "default", "lag of the normal loads behind their quasi-static values", 0.02),
+    Field("maxdrive", "N m", "vehicle.max_drive_torque_Nm"),
+    Field("maxpower", "W", "vehicle.max_drive_power_W"),
+))
 
 # spatial model (seed 000): body inertia per unit, suspension per wheel side
-SU_IXX, SU_IYY, SU_IZZ, SU_IXZ, SU_H = range(5)  # SU_H: height of the body's CG (sprung and unsprung mass)
-NSU = 5
-SW_K, SW_B, SW_F0, SW_ZS = range(4)  # spring N/m, damper N s/m, static spring force N, attachment z (body) m
-NSW = 4
+SPATIAL_UNIT_ROW = RowLayout("spatial unit", "SU_", "NSU", (
+    Field("ixx", "kg m^2", "derived: roll_inertia_kgm2 + unsprung parallel-axis terms"),
+    Field("iyy", "kg m^2", "derived: pitch_inertia_kgm2 (else yaw) + parallel-axis terms"),
+    Field("izz", "kg m^2", "unit.yaw_inertia_kgm2"),
+    Field("ixz", "kg m^2", "unit.roll_yaw_product_kgm2"),
+    Field("h", "m", "derived: (m_s h + m_u r_w) / m", "height of the body's CG (sprung and unsprung mass)"),
+))
+SPATIAL_WHEEL_ROW = RowLayout("spatial wheel", "SW_", "NSW", (
+    Field("k", "N/m", "derived: spring_N_per_m, else 2 K_axle / T^2"),
+    Field("b", "N s/m", "derived: damper_Ns_per_m, else 2 C_unit / sum T^2"),
+    Field("f0", "N", "derived: static wheel load", "spring preload"),
+    Field("zs", "m", "derived: r_w - body CG height", "strut attachment z in the body frame"),
+))
+# vertical-support solver per unit (see _support_rows)
+SUPPORT_ROW = RowLayout("support", "SUP_", "NSUP", (
+    Field("i00", "1", "derived: inverse of the support compliance system"),
+    Field("i01", "1/m", "derived"),
+    Field("i11", "1/m^2", "derived"),
+    Field("n", "1", "derived: number of supports"),
+    Field("one", "1", "derived: 1 if all supports sit at one x (only the vertical balance), else 0"),
+))
+
+LAYOUTS = (UNIT_ROW, AXLE_ROW, COUPLING_ROW, MISC_ROW, SPATIAL_UNIT_ROW, SPATIAL_WHEEL_ROW, SUPPORT_ROW)
+for _layout in LAYOUTS:  # U_M, ..., NU, A_X, ..., NA, ...: generated from the tables above
+    globals().update(_layout.constants())
+del _layout
 
 TYRE_MODELS = {"brush": 0, "linear": 1}
 MODELS = ("yaw-roll", "spatial")
 
-DEFAULT_V_LOW = 0.5  # m/s, slip denominators never fall below this (low-speed regularisation)
-DEFAULT_TAU_FZ = 0.02  # s, lag of the normal loads behind their quasi-static values
+DEFAULT_V_LOW = MISC_ROW.fields[MISC_ROW.index("vlow")].default  # m/s
+DEFAULT_TAU_FZ = MISC_ROW.fields[MISC_ROW.index("taufz")].default  # s
 
 
 @dataclass
@@ -55,7 +210,7 @@ class Params:
     mu: np.ndarray  # (N, A, 2) road friction under each wheel (left, right)
     misc: np.ndarray  # (N, NM)
     uminv: np.ndarray  # (N, U, 4, 4) inverse of each unit's mass matrix
-    usup: np.ndarray  # (N, U, 4) vertical-support solver per unit: [i00, i01, i11, n_supports]
+    usup: np.ndarray  # (N, U, NSUP) vertical-support solver per unit (SUPPORT_ROW)
     axle_unit: np.ndarray  # (A,) int64, unit of each axle
     front_coupling_vert: np.ndarray  # (U,) int64, 1 if the unit rests on its front coupling
     tyre_model: int = 0
@@ -82,13 +237,31 @@ class Params:
         return self.coup.shape[1]
 
     def total_mass(self) -> np.ndarray:
-        return self.unit[:, :, U_M].sum(axis=1)
+        return self.unit_field("m").sum(axis=1)
+
+    # named access to the packed rows (views: writing to them writes the parameters)
+    def unit_field(self, name: str) -> np.ndarray:
+        """(N, U) values of unit-row field ``name`` (see ``UNIT_ROW.describe()``), e.g. ``"m"``, ``"xr"``."""
+        return self.unit[..., UNIT_ROW.index(name)]
+
+    def axle_field(self, name: str) -> np.ndarray:
+        """(N, A) values of axle-row field ``name`` (``AXLE_ROW``), e.g. ``"tbmax"``, ``"r"``, ``"smax"``."""
+        return self.axle[..., AXLE_ROW.index(name)]
+
+    def coupling_field(self, name: str) -> np.ndarray:
+        """(N, C) values of coupling-row field ``name`` (``COUPLING_ROW``), e.g. ``"xf"``, ``"xr"``."""
+        return self.coup[..., COUPLING_ROW.index(name)]
+
+    def misc_field(self, name: str) -> np.ndarray:
+        """(N,) values of per-environment field ``name`` (``MISC_ROW``), e.g. ``"maxdrive"``."""
+        return self.misc[..., MISC_ROW.index(name)]
 
     def copy(self) -> "Params":
-        return Params(self.vehicle, self.unit.copy(), self.axle.copy(), self.coup.copy(), self.mu.copy(),
-                      self.misc.copy(), self.uminv.copy(), self.usup.copy(), self.axle_unit,
-                      self.front_coupling_vert, self.tyre_model, list(self.vehicles), self.model,
-                      self.sunit.copy(), self.siinv.copy(), self.swheel.copy())
+        kw = {f.name: getattr(self, f.name) for f in dc_fields(self)}
+        for name in ("unit", "axle", "coup", "mu", "misc", "uminv", "usup", "sunit", "siinv", "swheel"):
+            kw[name] = kw[name].copy()
+        kw["vehicles"] = list(self.vehicles)
+        return Params(**kw)
 
     def assign(self, i: int, other: "Params", j: int = 0) -> None:
         """Copy environment row ``j`` of ``other`` (same topology) into row ``i`` of this batch."""
@@ -130,9 +303,7 @@ def _unit_rows(v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     for i, u in enumerate(v.units):
         hs = u.cg_height_m - u.roll_centre_height_m
         ixx_axis = u.roll_inertia_kgm2 + u.sprung_mass_kg * hs * hs
-        unit[i] = [u.mass_kg, u.sprung_mass_kg, u.yaw_inertia_kgm2, ixx_axis, u.roll_yaw_product_kgm2,
-                   u.cg_height_m, hs, u.roll_centre_height_m, u.roll_damping_Nms_per_rad,
-                   u.roll_stiffness_Nm_per_rad, u.front_x_m, u.rear_x_m, u.width_m]
+        unit[i] = UNIT_ROW.pack({"unit": u}, ixx=ixx_axis, hs=hs)
         M = np.array([[u.mass_kg, 0, 0, 0],
                       [0, u.mass_kg, 0, -u.sprung_mass_kg * hs],
                       [0, 0, u.yaw_inertia_kgm2, -u.roll_yaw_product_kgm2],
@@ -159,19 +330,25 @@ def _axle_rows(v: Vehicle) -> np.ndarray:
             t = v.tyres[a.tyre]
             ack = abs(a.x_m - xref) if (a.ackermann and xref is not None) else 0.0
             rc = a.roll_centre_height_m if a.roll_centre_height_m is not None else u.roll_centre_height_m
-            rows.append([a.x_m, 0.5 * a.track_m, t.radius_m, t.wheel_inertia_kgm2 * a.tyres_per_side,
-                         a.brake_torque_max_Nm, t.cornering_coeff_per_rad, t.longitudinal_coeff,
-                         a.roll_stiffness_Nm_per_rad, rc, math.radians(a.steer_max_deg),
-                         math.radians(a.steer_rate_max_dps), ack,
-                         (0.5 / n_driven) if a.driven else 0.0, centre[k], a.tyres_per_side])
-    return np.array(rows, dtype=float)
+            rows.append(AXLE_ROW.pack({"axle": a, "tyre": t}, ht=0.5 * a.track_m,
+                                      iw=t.wheel_inertia_kgm2 * a.tyres_per_side, hrc=rc,
+                                      smax=math.radians(a.steer_max_deg), srate=math.radians(a.steer_rate_max_dps),
+                                      ackl=ack, drive=(0.5 / n_driven) if a.driven else 0.0, xs=centre[k]))
+    return np.array(rows, dtype=float).reshape(-1, NA)
+
+
+def _coupling_rows(v: Vehicle) -> np.ndarray:
+    rows = [COUPLING_ROW.pack({"coupling": c}, vert=1.0 if c.carries_load else 0.0,
+                              svert=1.0 if (c.carries_load or len({a.x_m for a in v.units[j + 1].axles}) < 2) else 0.0)
+            for j, c in enumerate(v.couplings)]
+    return np.array(rows, dtype=float).reshape(-1, NC)
 
 
 def _support_rows(v: Vehicle, axle: np.ndarray, axle_unit: np.ndarray, coup: np.ndarray) -> np.ndarray:
     """Per unit, the inverse of the 2x2 compliance system that spreads a vertical load P and a pitch
     moment Q over the supports (axles at their group centre, weight 1 each; the front coupling when it
     carries load, weight 1): F_e = alpha + beta * xs_e with sum F_e = P and sum xs_e F_e = Q."""
-    out = np.zeros((v.n_units, 4))
+    out = np.zeros((v.n_units, NSUP))
     for i in range(v.n_units):
         xs = list(axle[axle_unit == i, A_XS])
         if i > 0 and coup[i - 1, C_VERT] > 0:
@@ -179,11 +356,11 @@ def _support_rows(v: Vehicle, axle: np.ndarray, axle_unit: np.ndarray, coup: np.
         xs = np.array(xs)
         n = len(xs)
         S = np.array([[n, xs.sum()], [xs.sum(), (xs ** 2).sum()]])
-        if np.ptp(xs) < 1e-6:
-            out[i] = [1.0 / n, 0.0, 0.0, -n]  # one support location: only the vertical balance
+        if np.ptp(xs) < 1e-6:  # one support location: only the vertical balance
+            out[i] = SUPPORT_ROW.pack(i00=1.0 / n, i01=0.0, i11=0.0, n=n, one=1.0)
         else:
             Si = np.linalg.inv(S)
-            out[i] = [Si[0, 0], Si[0, 1], Si[1, 1], n]
+            out[i] = SUPPORT_ROW.pack(i00=Si[0, 0], i01=Si[0, 1], i11=Si[1, 1], n=n, one=0.0)
     return out
 
 
@@ -206,7 +383,7 @@ def _spatial_rows(v: Vehicle, axle: np.ndarray) -> tuple[np.ndarray, np.ndarray,
         extra = u.sprung_mass_kg * (u.cg_height_m - hb) ** 2 + mu_ * (hb - r_w) ** 2
         iyy = (u.pitch_inertia_kgm2 if u.pitch_inertia_kgm2 is not None else u.yaw_inertia_kgm2) + extra
         ixx = u.roll_inertia_kgm2 + extra
-        sunit[i] = [ixx, iyy, u.yaw_inertia_kgm2, u.roll_yaw_product_kgm2, hb]
+        sunit[i] = SPATIAL_UNIT_ROW.pack({"unit": u}, ixx=ixx, iyy=iyy, h=hb)
         Ib = np.array([[ixx, 0.0, -u.roll_yaw_product_kgm2], [0.0, iyy, 0.0],
                        [-u.roll_yaw_product_kgm2, 0.0, u.yaw_inertia_kgm2]])
         if np.linalg.cond(Ib) > 1e12 or np.any(np.linalg.eigvalsh(Ib) <= 0):
@@ -252,26 +429,20 @@ def build_params(vehicles: Vehicle | list[Vehicle], n_envs: int | None = None, m
                              f"from {v0.name}")
         unit, uminv = _unit_rows(v)
         axle = _axle_rows(v)
-        coup = np.array([[c.front_x_m, c.rear_x_m, c.height_m, c.roll_stiffness_Nm_per_rad,
-                          1.0 if c.carries_load else 0.0,
-                          1.0 if (c.carries_load or len({a.x_m for a in v.units[j + 1].axles}) < 2) else 0.0]
-                         for j, c in enumerate(v.couplings)], dtype=float).reshape(-1, NC)
+        coup = _coupling_rows(v)
         units.append(unit); axles.append(axle); coups.append(coup); uminvs.append(uminv)
         usups.append(_support_rows(v, axle, axle_unit, coup))
         su, si, sw = _spatial_rows(v, axle) if model == "spatial" else _no_spatial_rows(v)
         sunits.append(su); siinvs.append(si); swheels.append(sw)
     N = len(vehicles)
-    misc = np.zeros((N, NM))
-    misc[:, M_GRADE] = grade_rad
-    misc[:, M_CAMBER] = camber_rad
-    misc[:, M_VLOW] = v_low
-    misc[:, M_TAUFZ] = tau_fz
-    misc[:, M_MAXDRIVE] = [v.max_drive_torque_Nm for v in vehicles]
-    misc[:, M_MAXPOWER] = [v.max_drive_power_W for v in vehicles]
+    misc = np.stack([MISC_ROW.pack({"vehicle": v}, grade=grade_rad, camber=camber_rad, vlow=v_low, taufz=tau_fz)
+                     for v in vehicles])
     fcv = np.array([0] + [1 if c.carries_load else 0 for c in v0.couplings], dtype=np.int64)
-    p = Params(v0, np.stack(units), np.stack(axles), np.stack(coups), np.zeros((N, v0.n_axles, 2)), misc,
-               np.stack(uminvs), np.stack(usups), axle_unit, fcv, TYRE_MODELS[v0.tyre_model], list(vehicles),
-               model, np.stack(sunits), np.stack(siinvs), np.stack(swheels))
+    p = Params(vehicle=v0, unit=np.stack(units), axle=np.stack(axles), coup=np.stack(coups),
+               mu=np.zeros((N, v0.n_axles, 2)), misc=misc, uminv=np.stack(uminvs), usup=np.stack(usups),
+               axle_unit=axle_unit, front_coupling_vert=fcv, tyre_model=TYRE_MODELS[v0.tyre_model],
+               vehicles=list(vehicles), model=model, sunit=np.stack(sunits), siinv=np.stack(siinvs),
+               swheel=np.stack(swheels))
     p.mu[:] = _mu_array(mu, p.mu.shape)
     _check_mu(p.mu)
     if model == "spatial":  # spring preloads: the static loads hold at the design ride height
@@ -289,7 +460,7 @@ def _spatial_static_loads(p: Params) -> np.ndarray:
         changed = False
         for i in range(1, p.n_units):
             ax_i = np.nonzero(p.axle_unit == i)[0]
-            if q.usup[n, i, 3] < 0 and p.coup[n, i - 1, C_SVERT] == 0 and np.ptp(p.axle[n, ax_i, A_X]) > 1e-6:
+            if q.usup[n, i, SUP_ONE] > 0 and p.coup[n, i - 1, C_SVERT] == 0 and np.ptp(p.axle[n, ax_i, A_X]) > 1e-6:
                 q.axle[n, ax_i, A_XS] = p.axle[n, ax_i, A_X]
                 changed = True
         if changed:

@@ -41,8 +41,8 @@ seed 001), its links carry part of the lateral load transfer: the wheel loads ge
 which is the same moment on the body as the lateral force acting at the roll centre, so the springs see
 only the rest. With the car-trailer's roll centres at ground level the model is exactly seed 000's.
 
-Tyres, wheel spin, brakes and steering are those of the yaw-roll core: the same backward-Euler wheel
-update (:func:`artic_env.dynamics.yawroll._wheel_update`), tyre models of :mod:`artic_env.tyres`
+Tyres, wheel spin, brakes and steering are those of the yaw-roll core (:mod:`.common`): the same backward-Euler wheel
+update (:func:`artic_env.dynamics.common.wheel_update`), tyre models of :mod:`artic_env.tyres`
 (linear, seed 000; or the combined-slip brush model), per-axle Ackermann geometry, steer rate limits.
 The slip velocities are those of the wheel centre in the ground plane, along and across the wheel's
 heading.
@@ -83,12 +83,12 @@ import math
 import numpy as np
 from numba import njit
 
-from ..tyres import tyre_force, wheel_slips
-from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_TBMAX, A_X,
-                     C_KROLL, C_SVERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE, M_MAXDRIVE, M_MAXPOWER, M_VLOW,
-                     SU_H, SW_B, SW_F0, SW_K, SW_ZS, U_M)
-from .yawroll import (T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, _drive_torque, _solve_inplace,
-                      _steer_step, _wheel_steer_cs, _wheel_update)
+from .common import (T_FX, T_FY, brake_torque, clip_drive, cross as _cross, drive_torque, mtv as _mtv,
+                     mv as _mv, road_gravity, solve_inplace, steer_step, store_tyre, wheel_spin_rate,
+                     wheel_steer_cs, wheel_tyre_forces, wheel_update)
+from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_TBMAX, A_X, C_KROLL, C_SVERT, C_XF, C_XR,
+                     C_Z, M_MAXDRIVE, M_MAXPOWER, M_VLOW, SU_H, SU_IXX, SU_IXZ, SU_IYY, SU_IZZ, SW_B, SW_F0, SW_K,
+                     SW_ZS, U_M)
 
 _MIN_EZZ = 0.2  # a body tilted beyond ~78 deg has its wheels off the ground (the model ends there)
 
@@ -114,26 +114,6 @@ def _euler_rates(phi, theta, p, q, r):
     """(phi', theta', psi') of the Z-Y-X Euler angles from the body rates (p, q, r)."""
     qr = q * math.sin(phi) + r * math.cos(phi)
     return p + math.tan(theta) * qr, q * math.cos(phi) - r * math.sin(phi), qr / math.cos(theta)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _cross(a0, a1, a2, b0, b1, b2):
-    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _mv(R, x0, x1, x2):
-    return (R[0, 0] * x0 + R[0, 1] * x1 + R[0, 2] * x2,
-            R[1, 0] * x0 + R[1, 1] * x1 + R[1, 2] * x2,
-            R[2, 0] * x0 + R[2, 1] * x1 + R[2, 2] * x2)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _mtv(R, x0, x1, x2):
-    """R^T x."""
-    return (R[0, 0] * x0 + R[1, 0] * x1 + R[2, 0] * x2,
-            R[0, 1] * x0 + R[1, 1] * x1 + R[2, 1] * x2,
-            R[0, 2] * x0 + R[1, 2] * x1 + R[2, 2] * x2)
 
 
 @njit(cache=True, error_model="numpy")
@@ -214,11 +194,7 @@ def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, cw, snw, fxp, fyp, kin,
 def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, misc, axle_unit, U, A, C,
                    f, a0, e, S, b, acc, lam):
     """Body accelerations (v', omega') in body frames and the joint forces lambda (world frame)."""
-    gr = misc[M_GRADE]
-    cb = misc[M_CAMBER]
-    gxh = -G * math.sin(gr)
-    gyh = -G * math.sin(cb)
-    gzh = G * math.cos(gr) * math.cos(cb)
+    gxh, gyh, gzh = road_gravity(misc)
     for i in range(U):
         for k in range(6):
             f[i, k] = 0.0
@@ -254,7 +230,7 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
         f[i, 0] += m * (g0 - c0)
         f[i, 1] += m * (g1 - c1)
         f[i, 2] += m * (g2 - c2)
-        ixx, iyy, izz, ixz = sunit[i, 0], sunit[i, 1], sunit[i, 2], sunit[i, 3]
+        ixx, iyy, izz, ixz = sunit[i, SU_IXX], sunit[i, SU_IYY], sunit[i, SU_IZZ], sunit[i, SU_IXZ]
         L0 = ixx * p - ixz * r
         L1 = iyy * q
         L2 = -ixz * p + izz * r
@@ -350,7 +326,7 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
                 S[3 * j + 2, c_] = 0.0
             S[3 * j + 2, 3 * j + 2] = 1.0
             b[3 * j + 2] = 0.0
-    _solve_inplace(S, b, n3)
+    solve_inplace(S, b, n3)
     for k in range(C):
         for d in range(3):
             lam[k, d] = b[3 * k + d]
@@ -430,7 +406,7 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
         ms = misc[n]
         sp = swheel[n]
         vlow = ms[M_VLOW]
-        td = min(max(drive[n], -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
+        td = clip_drive(drive[n], ms[M_MAXDRIVE])
         for i in range(U):
             _rotation(euler[n, i, 0], euler[n, i, 1], euler[n, i, 2], Rm[i])
         for a in range(A):
@@ -439,8 +415,8 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                 fy[a, s] = tyre[n, a, s, T_FY]
         gap = 0.0
         for k in range(nsub):
-            if _steer_step(steer[n], steer_cmd[n], ax, A, h) or k == 0:  # wheel angles only when they moved
-                _wheel_steer_cs(steer[n], ax, A, cw, sw)
+            if steer_step(steer[n], steer_cmd[n], ax, A, h) or k == 0:  # wheel angles only when they moved
+                wheel_steer_cs(steer[n], ax, A, cw, sw)
             _wheel_kinematics(xyz[n], w6[n], Rm, ax, sp, axle_unit, A, cw, sw, fx, fy, kin, fzq, fzc)
             for a in range(A):
                 R_ = ax[a, A_R]
@@ -448,9 +424,9 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                 for s in range(2):
                     uw = kin[a, s, 4]
                     vw = kin[a, s, 5]
-                    tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
-                    om_new, fxn, fyn = _wheel_update(
-                        omega[n, a, s], _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[n, a, s]), tb,
+                    tb = brake_torque(brake[n, a, s], ax[a, A_TBMAX])
+                    om_new, fxn, fyn = wheel_update(
+                        omega[n, a, s], drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[n, a, s]), tb,
                         uw, vw, R_, Iw, h, fzc[a, s], mu[n, a, s], ax[a, A_CS], ax[a, A_CA], vlow, model)
                     omega[n, a, s] = om_new
                     fx[a, s] = fxn
@@ -475,14 +451,8 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
         drift[n] = gap
         for a in range(A):
             for s in range(2):
-                uw = kin[a, s, 4]
-                tyre[n, a, s, T_FX] = fx[a, s]
-                tyre[n, a, s, T_FY] = fy[a, s]
-                wr = omega[n, a, s] * ax[a, A_R]
-                tyre[n, a, s, T_SLIP] = (wr - uw) / max(abs(uw), vlow)
-                tyre[n, a, s, T_ALPHA] = math.atan2(kin[a, s, 5], max(abs(uw), vlow))
-                tyre[n, a, s, T_FZQS] = fzq[a, s]
-                tyre[n, a, s, T_FZ] = fzc[a, s]
+                store_tyre(tyre[n], a, s, fx[a, s], fy[a, s], omega[n, a, s], ax[a, A_R], kin[a, s, 4], kin[a, s, 5],
+                           vlow, fzq[a, s], fzc[a, s])
                 fz[n, a, s] = fzc[a, s]
         for k in range(C):
             for d in range(3):
@@ -550,7 +520,7 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
         _rotation(euler[i, 0], euler[i, 1], euler[i, 2], Rm[i])
     cw = np.ones((A, 2))
     swh = np.zeros((A, 2))
-    _wheel_steer_cs(steer_axle, ax, A, cw, swh)
+    wheel_steer_cs(steer_axle, ax, A, cw, swh)
     kin = np.zeros((A, 2, 6))
     fx = np.zeros((A, 2))
     fy = np.zeros((A, 2))
@@ -559,10 +529,7 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
     vlow = ms[M_VLOW]
     for _ in range(3):
         _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, cw, swh, fx, fy, kin, fzq, fz)
-        for a in range(A):
-            for s in range(2):
-                sx, sy = wheel_slips(kin[a, s, 4], kin[a, s, 5], omega[a, s], ax[a, A_R], vlow)
-                fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[a, s], mu[a, s], ax[a, A_CS], ax[a, A_CA])
+        wheel_tyre_forces(model, kin[:, :, 4], kin[:, :, 5], omega, fz, mu, ax, A, vlow, fx, fy)
     f, a0, acc, e, S, b, lam = _workspace(U, C)
     _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, ms, axle_unit, U, A, C,
                    f, a0, e, S, b, acc, lam)
@@ -576,10 +543,9 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
             out[3 * U + 3 * i + k] = rates[k]
         for k in range(6):
             out[6 * U + 6 * i + k] = acc[i, k]
-    td = min(max(drive, -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
+    td = clip_drive(drive, ms[M_MAXDRIVE])
     for a in range(A):
         for s in range(2):
-            tb = min(max(brake[a, s], 0.0), ax[a, A_TBMAX])
-            sg = 1.0 if omega[a, s] > 0 else (-1.0 if omega[a, s] < 0 else 0.0)
-            tw = _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[a, s])
-            out[o + 2 * a + s] = (tw - tb * sg - ax[a, A_R] * fx[a, s]) / ax[a, A_IW]
+            tb = brake_torque(brake[a, s], ax[a, A_TBMAX])
+            tw = drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[a, s])
+            out[o + 2 * a + s] = wheel_spin_rate(tw, tb, omega[a, s], ax[a, A_R], fx[a, s], ax[a, A_IW])

@@ -33,7 +33,7 @@ matrices) and solving the 2C x 2C system for the coupling forces: one formulatio
 
 Wheels, tyres and loads
 -----------------------
-Wheel spin I_w omega' = T_drive - T_brake sign(omega) - R F_x, the drive torque shared equally by the
+Shared with the spatial model (:mod:`.common`): wheel spin I_w omega' = T_drive - T_brake sign(omega) - R F_x, the drive torque shared equally by the
 driven wheels and limited by the engine power (|T| <= P / |omega|). The brake is Coulomb friction: a wheel
 whose net torque cannot overcome its brake stays locked at omega = 0 (no chatter). Tyre forces come
 from :mod:`artic_env.tyres`. Normal loads: static loads for any axle layout (each axle group shares
@@ -60,64 +60,12 @@ import math
 import numpy as np
 from numba import njit
 
-from ..tyres import linear_limit, tyre_force, wheel_slips
-from .params import (A_ACKL, A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_SMAX, A_SRATE,
-                     A_TBMAX, A_X, A_XS, C_KROLL, C_VERT, C_XF, C_XR, C_Z, G, M_CAMBER, M_GRADE,
-                     M_MAXDRIVE, M_MAXPOWER, M_TAUFZ, M_VLOW, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
-
-# tyre diagnostics stored per wheel (last substep): forces in the wheel frame, practical slip
-# (omega R - u)/max(|u|, v_low), slip angle, quasi-static and used normal load
-T_FX, T_FY, T_SLIP, T_ALPHA, T_FZQS, T_FZ = range(6)
-NT = 6
-_FMAX = float(np.finfo(np.float64).max)
-
-
-@njit(cache=True, error_model="numpy")
-def _wheel_steer(steer, ax, A, dw, cw, sw):
-    """Per-wheel steer angles (Ackermann where configured) from the mean steer of each axle, with their
-    cosines and sines (from :func:`_wheel_steer_cs`)."""
-    for a in range(A):
-        d = steer[a]
-        L = ax[a, A_ACKL]
-        if L > 0.0 and abs(d) > 1e-9:
-            t = math.tan(d)
-            ht = ax[a, A_HT]
-            dw[a, 0] = math.atan2(L * t, L - ht * t) if d > 0 else -math.atan2(-L * t, L - ht * t)
-            dw[a, 1] = math.atan2(L * t, L + ht * t) if d > 0 else -math.atan2(-L * t, L + ht * t)
-        else:
-            dw[a, 0] = d
-            dw[a, 1] = d
-    _wheel_steer_cs(steer, ax, A, cw, sw)
-
-
-@njit(cache=True, error_model="numpy")
-def _wheel_steer_cs(steer, ax, A, cw, sw):
-    """Cosines and sines of the per-wheel steer angles of :func:`_wheel_steer`, without the angles (all
-    the kernel needs). The Ackermann angles atan2(L t, L -+ h t), t = tan of the axle's mean steer, have
-    cos = (L -+ h t) / r and sin = L t / r with r the hypotenuse: no inverse trigonometry; unsteered
-    wheels skip the trigonometry."""
-    for a in range(A):
-        d = steer[a]
-        L = ax[a, A_ACKL]
-        if d == 0.0:
-            for s in range(2):
-                cw[a, s] = 1.0
-                sw[a, s] = 0.0
-        elif L > 0.0 and abs(d) > 1e-9:
-            t = math.tan(d)
-            ht = ax[a, A_HT]
-            lt = L * t
-            for s in range(2):
-                xs = L - ht * t if s == 0 else L + ht * t
-                r = math.sqrt(lt * lt + xs * xs)
-                cw[a, s] = xs / r
-                sw[a, s] = lt / r
-        else:
-            c = math.cos(d)
-            sn = math.sin(d)
-            for s in range(2):
-                cw[a, s] = c
-                sw[a, s] = sn
+from .common import (NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, brake_torque, clip_drive,  # noqa: F401
+                     drive_torque, first_non_finite, gravity, solve_inplace, steer_step, store_tyre,
+                     wheel_spin_rate, wheel_steer, wheel_steer_cs, wheel_tyre_forces, wheel_update)
+from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_TBMAX, A_X, A_XS, C_KROLL, C_VERT,
+                     C_XF, C_XR, C_Z, M_MAXDRIVE, M_MAXPOWER, M_TAUFZ, M_VLOW, SUP_I00, SUP_I01, SUP_I11,
+                     SUP_ONE, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
 
 
 @njit(cache=True, error_model="numpy")
@@ -136,15 +84,6 @@ def _contact_velocities(vel, ax, axle_unit, A, cw, sw, uw, vw):
             sn = sw[a, s]
             uw[a, s] = c * vx + sn * vy
             vw[a, s] = -sn * vx + c * vy
-
-
-@njit(cache=True, error_model="numpy")
-def _tyres(model, uw, vw, omega, fz, mu, ax, A, vlow, fx, fy):
-    for a in range(A):
-        R = ax[a, A_R]
-        for s in range(2):
-            sx, sy = wheel_slips(uw[a, s], vw[a, s], omega[a, s], R, vlow)
-            fx[a, s], fy[a, s] = tyre_force(model, sx, sy, fz[a, s], mu[a, s], ax[a, A_CS], ax[a, A_CA])
 
 
 @njit(cache=True, error_model="numpy")
@@ -171,48 +110,6 @@ def _gen_force(i, k, d, c, s, un, cp, out):
 def _matvec4(M, f, out):
     for r in range(4):
         out[r] = M[r, 0] * f[0] + M[r, 1] * f[1] + M[r, 2] * f[2] + M[r, 3] * f[3]
-
-
-@njit(cache=True, error_model="numpy")
-def _solve_inplace(S, b, n):
-    """Gaussian elimination with partial pivoting; b is overwritten with the solution."""
-    for col in range(n):
-        piv = col
-        best = abs(S[col, col])
-        for rr in range(col + 1, n):
-            if abs(S[rr, col]) > best:
-                best = abs(S[rr, col])
-                piv = rr
-        if piv != col:
-            for cc in range(n):
-                tmp = S[col, cc]
-                S[col, cc] = S[piv, cc]
-                S[piv, cc] = tmp
-            tmp = b[col]
-            b[col] = b[piv]
-            b[piv] = tmp
-        p = S[col, col]
-        for rr in range(col + 1, n):
-            fct = S[rr, col] / p
-            if fct != 0.0:
-                for cc in range(col, n):
-                    S[rr, cc] -= fct * S[col, cc]
-                b[rr] -= fct * b[col]
-    for rr in range(n - 1, -1, -1):
-        acc = b[rr]
-        for cc in range(rr + 1, n):
-            acc -= S[rr, cc] * b[cc]
-        b[rr] = acc / S[rr, rr]
-
-
-@njit(cache=True, error_model="numpy")
-def _gravity(misc, out):
-    """Gravity in the unit frames on a road of grade and camber: out = (g_x, g_y, g_z)."""
-    gr = misc[M_GRADE]
-    cb = misc[M_CAMBER]
-    out[0] = -G * math.sin(gr)
-    out[1] = -G * math.sin(cb)
-    out[2] = G * math.cos(gr) * math.cos(cb)
 
 
 @njit(cache=True, error_model="numpy")
@@ -248,7 +145,7 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
                    acc, lam, fxu_unit, fyu_axle, a0, e, S, b):
     """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
 
-    ``grav`` is from :func:`_gravity`, (cG, sG) from :func:`_articulation_trig` and ``emode`` from
+    ``grav`` is from :func:`gravity`, (cG, sG) from :func:`_articulation_trig` and ``emode`` from
     :func:`_coupling_modes`. Also returns per-unit sums of tyre F_x (unit frame) and per-axle sums of
     tyre F_y (unit frame), which the load-transfer model uses."""
     gx = grav[0]
@@ -341,7 +238,7 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
                         er1 = e[ri, k, d, 1] + xr * e[ri, k, d, 2]
                     S[2 * j, col] = (cj * ef0 - sj * ef1) - er0
                     S[2 * j + 1, col] = (sj * ef0 + cj * ef1) - er1
-        _solve_inplace(S, b, 2 * C)
+        solve_inplace(S, b, 2 * C)
         for k in range(C):
             lam[k, 0] = b[2 * k]
             lam[k, 1] = b[2 * k + 1]
@@ -373,7 +270,7 @@ def _fz_quasistatic(yaw, roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, misc, 
                     qs, vrear):
     """Quasi-static normal loads per wheel (may be negative: lift-off)."""
     grav = np.empty(3)
-    _gravity(misc, grav)
+    gravity(misc, grav)
     cG = np.empty(max(C, 1))
     sG = np.empty(max(C, 1))
     _articulation_trig(yaw, C, cG, sG)
@@ -395,12 +292,12 @@ def _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U
             Q += -(h - cp[i, C_Z]) * fcx + cp[i, C_XF] * vrear[i]
         if i > 0:  # unit i trails coupling i - 1
             Q += -(h - cp[i - 1, C_Z]) * lam[i - 1, 0]
-        if usup[i, 3] < 0.0:
-            alpha = P * usup[i, 0]
+        if usup[i, SUP_ONE] > 0.0:  # one support location: only the vertical balance
+            alpha = P * usup[i, SUP_I00]
             beta = 0.0
         else:
-            alpha = usup[i, 0] * P + usup[i, 1] * Q
-            beta = usup[i, 1] * P + usup[i, 2] * Q
+            alpha = usup[i, SUP_I00] * P + usup[i, SUP_I01] * Q
+            beta = usup[i, SUP_I01] * P + usup[i, SUP_I11] * Q
         for a in range(A):
             if axle_unit[a] == i:
                 fa = alpha + beta * ax[a, A_XS]
@@ -410,188 +307,6 @@ def _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U
                 qs[a, 1] = 0.5 * fa + dfz
         if i > 0 and fcv[i] == 1:
             vrear[i - 1] = alpha + beta * cp[i - 1, C_XR]
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _steer_step(steer, steer_cmd, ax, A, h):
-    """Move each steerable axle's steer towards its command, within its angle limit and its rate limit over
-    the substep h (in place); True if any axle moved."""
-    moved = False
-    for a in range(A):
-        smax = ax[a, A_SMAX]
-        if smax > 0.0:
-            cmd = min(max(steer_cmd[a], -smax), smax)
-            dmax = ax[a, A_SRATE] * h
-            old = steer[a]
-            steer[a] += min(max(cmd - old, -dmax), dmax)
-            moved = moved or steer[a] != old
-    return moved
-
-
-@njit(cache=True, error_model="numpy")
-def _drive_torque(total, share, power, omega):
-    """The wheel's share of the drive torque, limited by the engine power: |T| <= share P / |omega|."""
-    t = total * share
-    if share > 0.0 and abs(omega) > 1e-6:
-        lim = share * power / abs(omega)
-        t = min(max(t, -lim), lim)
-    return t
-
-
-@njit(cache=True, error_model="numpy")
-def _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model):
-    sx, sy = wheel_slips(uw, vw, om, R, vlow)
-    return tyre_force(model, sx, sy, fz, mu, cs, ca)
-
-
-@njit(cache=True, error_model="numpy")
-def _wheel_linear(om, tq, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
-    """Closed-form backward-Euler wheel spin for a rolling wheel whose tyre stays in its linear range.
-
-    With F_x = c_s F_z sigma_x the residual g(om') = I_w (om' - om) - h (tq - R F_x(om')) is linear in om'
-    where the slip denominator is v_low (|om' R| < v_low) and, times |om'|, quadratic where it is |om' R|,
-    with a single root of the sign of om when the contact point moves that way (u_w om >= 0). The root is
-    taken in the denominator branch of om and accepted only if it lies in that branch, keeps the sign of om
-    and leaves the tyre in its linear range: it is then the root of the full residual. Returns
-    (ok, om', F_x, F_y); ok False means "use the bracketed solver"."""
-    if fz <= 0.0:  # unloaded: no tyre force, the explicit update is exact
-        x = om + h * tq / Iw
-        return x * om > 0.0, x, 0.0, 0.0
-    K = cs * fz
-    if abs(om * R) < vlow:
-        x = (Iw * om + h * tq + h * R * K * uw / vlow) / (Iw + h * R * R * K / vlow)
-        if abs(x * R) > vlow:
-            return False, om, 0.0, 0.0
-    else:  # I_w y^2 + bq y - cq = 0 for y = |om'|, with the contact speed us = sign(om) u_w >= 0
-        sg = 1.0 if om > 0.0 else -1.0
-        us = sg * uw
-        if us < 0.0:
-            return False, om, 0.0, 0.0
-        bq = h * K * R - Iw * sg * om - h * sg * tq
-        cq = h * K * us
-        sq = math.sqrt(bq * bq + 4.0 * Iw * cq)
-        y = (sq - bq) / (2.0 * Iw) if bq <= 0.0 else 2.0 * cq / (bq + sq)  # no cancellation either way
-        if y * R < vlow:
-            return False, om, 0.0, 0.0
-        x = sg * y
-    if x * om <= 0.0:  # the brake would reverse the wheel: the bracketed solver decides the lock
-        return False, om, 0.0, 0.0
-    sx, sy = wheel_slips(uw, vw, x, R, vlow)
-    fx = cs * fz * sx  # tyre_force in its linear range, term for term
-    fy = -ca * fz * sy
-    lim = linear_limit(model, mu, fz)
-    if fx * fx + fy * fy > lim * lim:
-        return False, om, 0.0, 0.0
-    return True, x, fx, fy
-
-
-@njit(cache=True, error_model="numpy")
-def _wheel_implicit(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
-    """Backward-Euler wheel spin: I (om' - om) = h (T_drive - T_brake - R F_x(om')), with the brake as
-    Coulomb friction against the rotation; (fx0, fy0) are the tyre forces at om. A rolling wheel whose
-    tyre stays linear is solved in closed form (:func:`_wheel_linear`), any other by
-    :func:`_wheel_bracketed`. Returns om' and the tyre forces there."""
-    if abs(om) > 1e-9:
-        ok, x, fx, fy = _wheel_linear(om, tdrive - tb if om > 0.0 else tdrive + tb, uw, vw, R, Iw, h, fz, mu,
-                                      cs, ca, vlow, model)
-        if ok:
-            return x, fx, fy
-    return _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model)
-
-
-@njit(cache=True, error_model="numpy")
-def _wheel_update(om, tdrive, tb, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
-    """:func:`_wheel_implicit` that evaluates the tyre forces at om only when the closed form does not
-    apply (locked, saturated or reversing wheels)."""
-    if abs(om) > 1e-9:
-        ok, x, fx, fy = _wheel_linear(om, tdrive - tb if om > 0.0 else tdrive + tb, uw, vw, R, Iw, h, fz, mu,
-                                      cs, ca, vlow, model)
-        if ok:
-            return x, fx, fy
-    fx0, fy0 = _wheel_eval(om, uw, vw, R, fz, mu, cs, ca, vlow, model)
-    return _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model)
-
-
-@njit(cache=True, error_model="numpy")
-def _wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, vlow, model):
-    """The backward-Euler wheel equation of :func:`_wheel_implicit` solved iteratively, for any wheel.
-    F_x rises monotonically with om', so the root lies between om and the explicit (zero-tyre-stiffness)
-    update; a Newton step with the linear-range tyre stiffness finds it directly for a rolling wheel,
-    regula falsi (Illinois) on the bracket otherwise. A wheel whose update would reverse its rotation
-    under the brake locks at 0. Returns om' and the tyre forces there."""
-    if om > 1e-9:
-        tq = tdrive - tb
-    elif om < -1e-9:
-        tq = tdrive + tb
-    else:  # locked: does the net torque overcome the brake?
-        t0 = tdrive - R * fx0
-        if t0 > tb:
-            tq = tdrive - tb
-        elif t0 < -tb:
-            tq = tdrive + tb
-        else:
-            return 0.0, fx0, fy0
-    g0 = -h * (tq - R * fx0)  # residual at om' = om (Iw * 0 - h * torque)
-    if g0 == 0.0:
-        return om, fx0, fy0
-    tol = 1e-6 * h * (abs(tq) + 1.0)
-    # in the tyre's linear range (a rolling wheel) a Newton step with the linear stiffness, the steepest
-    # slope of F_x(om) so it never overshoots, is the answer; a saturated tyre goes to regula falsi
-    linear = fx0 * fx0 + fy0 * fy0 < 0.25 * (mu * fz) ** 2  # brush model: linear below half the friction
-    x = om
-    fxx, fyx = fx0, fy0
-    done = False
-    if linear:
-        klin = cs * fz * R / max(abs(om * R), vlow)
-        x0 = om - g0 / (Iw + h * R * klin)
-        fx1, fy1 = _wheel_eval(x0, uw, vw, R, fz, mu, cs, ca, vlow, model)
-        g1 = Iw * (x0 - om) - h * (tq - R * fx1)
-        if abs(g1) < tol:
-            x, fxx, fyx = x0, fx1, fy1
-            done = True
-        elif g1 * g0 < 0.0:  # bracketed by om and the guess
-            x, fxx, fyx = _regula_falsi(om, g0, fx0, fy0, x0, g1, fx1, fy1, om, tq, tol, uw, vw, R, Iw, h,
-                                        fz, mu, cs, ca, vlow, model)
-            done = True
-    if not done:  # saturated tyre: bracket by om and the explicit (zero-stiffness) bound
-        om_b = om - g0 / Iw
-        fxb, fyb = _wheel_eval(om_b, uw, vw, R, fz, mu, cs, ca, vlow, model)
-        gb = Iw * (om_b - om) - h * (tq - R * fxb)
-        x, fxx, fyx = _regula_falsi(om, g0, fx0, fy0, om_b, gb, fxb, fyb, om, tq, tol, uw, vw, R, Iw, h,
-                                    fz, mu, cs, ca, vlow, model)
-    if (om > 1e-9 and x < 0.0) or (om < -1e-9 and x > 0.0) or (abs(om) <= 1e-9 and x * tq < 0.0):
-        f0x, f0y = _wheel_eval(0.0, uw, vw, R, fz, mu, cs, ca, vlow, model)
-        return 0.0, f0x, f0y
-    return x, fxx, fyx
-
-
-@njit(cache=True, error_model="numpy")
-def _regula_falsi(a_om, a_g, a_fx, a_fy, b_om, b_g, b_fx, b_fy, om, tq, tol, uw, vw, R, Iw, h, fz, mu, cs, ca,
-                  vlow, model):
-    """Illinois regula falsi on the bracket [a, b] of the backward-Euler wheel residual."""
-    if a_g * b_g > 0.0:  # no sign change (should not happen): take the far end
-        return b_om, b_fx, b_fy
-    x, fxx, fyx = b_om, b_fx, b_fy
-    side = 0
-    for _ in range(6):
-        if abs(b_om - a_om) < 1e-4:
-            break
-        x = (a_om * b_g - b_om * a_g) / (b_g - a_g)
-        fxx, fyx = _wheel_eval(x, uw, vw, R, fz, mu, cs, ca, vlow, model)
-        gx = Iw * (x - om) - h * (tq - R * fxx)
-        if abs(gx) < tol:
-            break
-        if gx * b_g > 0.0:
-            b_om, b_g, b_fx, b_fy = x, gx, fxx, fyx
-            if side == -1:
-                a_g *= 0.5
-            side = -1
-        else:
-            a_om, a_g, a_fx, a_fy = x, gx, fxx, fyx
-            if side == 1:
-                b_g *= 0.5
-            side = 1
-    return x, fxx, fyx
 
 
 @njit(cache=True, error_model="numpy")
@@ -634,16 +349,16 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
         ms = misc[n]
         vlow = ms[M_VLOW]
         afz = 1.0 - math.exp(-h / ms[M_TAUFZ])
-        td = min(max(drive[n], -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
+        td = clip_drive(drive[n], ms[M_MAXDRIVE])
         # what stays constant over the step, or changes only at the end of a substep
-        _gravity(ms, grav)
+        gravity(ms, grav)
         _coupling_modes(un, cp, uminv[n], C, emode, tmp4, tmp4b)
         _articulation_trig(yaw[n], C, cG, sG)
         for k in range(nsub):
             # steering with rate limits; the wheel angles only when the steer moved
-            moved = _steer_step(steer[n], steer_cmd[n], ax, A, h)
+            moved = steer_step(steer[n], steer_cmd[n], ax, A, h)
             if moved or k == 0:
-                _wheel_steer_cs(steer[n], ax, A, cw, sw)
+                wheel_steer_cs(steer[n], ax, A, cw, sw)
             _contact_velocities(vel[n], ax, axle_unit, A, cw, sw, uw, vw)
             # wheel spin, implicit in the tyre force (backward Euler, solved per wheel)
             for a in range(A):
@@ -651,9 +366,9 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                 Iw = ax[a, A_IW]
                 for s in range(2):
                     om = omega[n, a, s]
-                    tb = min(max(brake[n, a, s], 0.0), ax[a, A_TBMAX])
-                    tdw = _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], om)
-                    omega[n, a, s], fx[a, s], fy[a, s] = _wheel_update(
+                    tb = brake_torque(brake[n, a, s], ax[a, A_TBMAX])
+                    tdw = drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], om)
+                    omega[n, a, s], fx[a, s], fy[a, s] = wheel_update(
                         om, tdw, tb, uw[a, s], vw[a, s], R, Iw, h, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
                         ax[a, A_CA], vlow, model)
             _accelerations(vel[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], axle_unit, U, A, C, grav, cG, sG,
@@ -679,13 +394,8 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
         for a in range(A):
             R = ax[a, A_R]
             for s in range(2):
-                tyre[n, a, s, T_FX] = fx[a, s]
-                tyre[n, a, s, T_FY] = fy[a, s]
-                wr = omega[n, a, s] * R
-                tyre[n, a, s, T_SLIP] = (wr - uw[a, s]) / max(abs(uw[a, s]), vlow)
-                tyre[n, a, s, T_ALPHA] = math.atan2(vw[a, s], max(abs(uw[a, s]), vlow))
-                tyre[n, a, s, T_FZQS] = qs[a, s]
-                tyre[n, a, s, T_FZ] = fzu[a, s]
+                store_tyre(tyre[n], a, s, fx[a, s], fy[a, s], omega[n, a, s], R, uw[a, s], vw[a, s], vlow, qs[a, s],
+                           fzu[a, s])
         for k in range(C):
             hitch[n, k, 0] = lam[k, 0]
             hitch[n, k, 1] = lam[k, 1]
@@ -714,7 +424,7 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
         vel[i, 2] = x[o + 2 + i]
         vel[i, 3] = x[o + 2 + U + i]
     grav = np.empty(3)
-    _gravity(ms, grav)
+    gravity(ms, grav)
     cG = np.ones(max(C, 1))
     sG = np.zeros(max(C, 1))
     _articulation_trig(yaw, C, cG, sG)
@@ -731,9 +441,9 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     fy = np.zeros((A, 2))
     cw = np.ones((A, 2))
     sw = np.zeros((A, 2))
-    _wheel_steer(steer_w_axle, ax, A, dw, cw, sw)
+    wheel_steer(steer_w_axle, ax, A, dw, cw, sw)
     _contact_velocities(vel, ax, axle_unit, A, cw, sw, uw, vw)
-    _tyres(model, uw, vw, omega, fz, mu, ax, A, ms[M_VLOW], fx, fy)
+    wheel_tyre_forces(model, uw, vw, omega, fz, mu, ax, A, ms[M_VLOW], fx, fy)
     acc = np.zeros((U, 4))
     lam = np.zeros((max(C, 1), 2))
     fxu_unit = np.zeros(U)
@@ -759,43 +469,11 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     for i in range(U):
         out[o + 2 + i] = acc[i, 2]
         out[o + 2 + U + i] = acc[i, 3]
-    td = min(max(drive, -ms[M_MAXDRIVE]), ms[M_MAXDRIVE])
+    td = clip_drive(drive, ms[M_MAXDRIVE])
     for a in range(A):
         for s in range(2):
             R = ax[a, A_R]
-            tb = min(max(brake[a, s], 0.0), ax[a, A_TBMAX])
-            sg = 1.0 if omega[a, s] > 0 else (-1.0 if omega[a, s] < 0 else 0.0)
-            tw = _drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[a, s])
-            out[ow + 2 * a + s] = (tw - tb * sg - R * fx[a, s]) / ax[a, A_IW]
+            tb = brake_torque(brake[a, s], ax[a, A_TBMAX])
+            tw = drive_torque(td, ax[a, A_DRIVE], ms[M_MAXPOWER], omega[a, s])
+            out[ow + 2 * a + s] = wheel_spin_rate(tw, tb, omega[a, s], R, fx[a, s], ax[a, A_IW])
             out[ow + 2 * A + 2 * a + s] = (max(qs[a, s], 0.0) - fz[a, s]) / ms[M_TAUFZ]
-
-
-@njit(cache=True, error_model="numpy")
-def _all_finite(a, limit=_FMAX):
-    """True if every entry of ``a`` is finite and |entry| <= limit (a scalar loop: no temporary arrays)."""
-    for x in a.flat:
-        if not abs(x) <= limit:  # false for NaN, and for infinities as limit is finite
-            return False
-    return True
-
-
-@njit(cache=True, error_model="numpy")
-def first_non_finite(pos, yaw, roll, vel, omega, fz, tyre, hitch):
-    """(env, quantity code) of the first non-finite entry, or (-1, -1). A diverged integration (speeds
-    beyond 1000 m/s or rad/s, wheel speeds beyond 10^4 rad/s) counts as non-finite too: it is on its
-    way to overflow."""
-    N = pos.shape[0]
-    for n in range(N):
-        if not _all_finite(pos[n]):
-            return n, 0
-        if not (_all_finite(yaw[n]) and _all_finite(roll[n])):
-            return n, 1
-        if not _all_finite(vel[n], 1e3):
-            return n, 2
-        if not _all_finite(omega[n], 1e4):
-            return n, 3
-        if not (_all_finite(fz[n]) and _all_finite(tyre[n])):
-            return n, 4
-        if not _all_finite(hitch[n]):
-            return n, 5
-    return -1, -1

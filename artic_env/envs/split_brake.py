@@ -44,7 +44,7 @@ import math
 import numpy as np
 
 from .. import dynamics as dyn
-from ..dynamics.params import A_TBMAX, G
+from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, ArticTask
 from .shells import ArticEnv, ArticVectorEnv
@@ -132,7 +132,7 @@ class SplitBrakeTask(ArticTask):
         inputs = dyn.Inputs.zeros(p)
         inputs.steer[:, self.steer_axles_tractor] = steer[:, None]
         mod = np.clip(1.0 + a[:, 1:], 0.0, 1.0).reshape(self.N, self.A, 2)
-        demand = self.pedal[:, None, None] * p.axle[:, :, A_TBMAX][:, :, None] * self.factor * mod
+        demand = self.pedal[:, None, None] * p.axle_field("tbmax")[:, :, None] * self.factor * mod
         drive, service = self.driver.speed(st, self.ep["speed"])
         inputs.brake[:] = np.where(braking[:, None, None], demand, service)
         inputs.drive[:] = np.where(braking, 0.0, drive)

@@ -51,7 +51,7 @@ import math
 import numpy as np
 
 from .. import dynamics as dyn
-from ..dynamics.params import A_SMAX, U_XR
+from ..dynamics.common import wrap_angle
 from ..roads import Route
 from .base import ArticTask
 from .shells import ArticEnv, ArticVectorEnv
@@ -69,7 +69,7 @@ class TrailerSteerTask(ArticTask):
         bad = [r for r in self.cfg["routes"] if r not in ROUTE_KINDS]
         if bad or not self.cfg["routes"]:
             raise ValueError(f"{self.env_id}: routes must be a non-empty list from {ROUTE_KINDS}, got {self.cfg['routes']}")
-        self.limits = self.params.axle[:, self.trailer_steer_axles, A_SMAX]
+        self.limits = self.params.axle_field("smax")[:, self.trailer_steer_axles]
         self.failed = np.zeros(self.N, bool)
 
     @property
@@ -134,7 +134,7 @@ class TrailerSteerTask(ArticTask):
         for i in range(1, self.U):
             left, heading, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
             off[:, i - 1] = left * turn
-            hd[:, i - 1] = (heading - st.yaw[:, i] + np.pi) % (2 * np.pi) - np.pi
+            hd[:, i - 1] = wrap_angle(heading - st.yaw[:, i])
         proj = self.driver.last
         s_front = self.driver.front_s(proj)
         curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :], proj.index)
