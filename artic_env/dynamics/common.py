@@ -324,7 +324,8 @@ def wheel_bracketed(om, tdrive, tb, fx0, fy0, uw, vw, R, Iw, h, fz, mu, cs, ca, 
     tol = 1e-6 * h * (abs(tq) + 1.0)
     # in the tyre's linear range (a rolling wheel) a Newton step with the linear stiffness, the steepest
     # slope of F_x(om) so it never overshoots, is the answer; a saturated tyre goes to regula falsi
-    linear = fx0 * fx0 + fy0 * fy0 < 0.25 * (mu * fz) ** 2  # brush model: linear below half the friction
+    lim = linear_limit(model, mu, fz)  # brush: half the friction; linear model: the friction limit
+    linear = fx0 * fx0 + fy0 * fy0 < lim * lim
     x = om
     fxx, fyx = fx0, fy0
     done = False
