@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..dynamics.params import A_SMAX
 from .trailer_steering import PathFollowing as _PathFollowingLaw
 
 
@@ -138,7 +137,7 @@ class PathFollowingController:
         if not self.task.trailer_steer_axles:
             raise ValueError("path-following needs steerable trailer axles")
         self.law = _PathFollowingLaw(self.task.params, gain=gain)
-        self.limits = self.task.params.axle[:, self.task.trailer_steer_axles, A_SMAX]
+        self.limits = self.task.params.axle_field("smax")[:, self.task.trailer_steer_axles]
 
     def reset(self, mask=None):
         pass
@@ -177,7 +176,7 @@ class RAFeedback:
         self.units = p.axle_unit[self.axles]
         kinds = [p.vehicle.units[int(u)].kind for u in self.units]
         self.gain = np.array([g.get(k, g["trailer"]) for k in kinds])
-        self.limits = p.axle[:, self.axles, A_SMAX]
+        self.limits = p.axle_field("smax")[:, self.axles]
         self.n_hist = int(round(history_s / task.dt)) + 1
         self.hist = None  # (N, n_hist) tractor yaw rate, newest last
         self.dist = None

@@ -65,7 +65,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics import State, geometry
-from ..dynamics.params import A_CA, A_SMAX, A_X, C_XF, C_XR, U_XR, Params
+from ..dynamics.params import Params
 from ..metrics import PathHistory
 
 STEERING_LAWS = ("unsteered", "path-following")
@@ -77,7 +77,7 @@ def _wrap(a):
 
 def trailer_axles(params: Params) -> list[int]:
     """Global indices of the steerable axles on trailing units (unit index >= 1)."""
-    return [a for a in range(params.n_axles) if params.axle_unit[a] >= 1 and params.axle[0, a, A_SMAX] > 0]
+    return [a for a in range(params.n_axles) if params.axle_unit[a] >= 1 and params.axle_field("smax")[0, a] > 0]
 
 
 class Unsteered:
@@ -105,8 +105,8 @@ class PathFollowing:
         # no-slip point of each unit: the centre of its fixed (non-steerable) axles, if it has any
         self.noslip = []
         for i in range(params.n_units):
-            fixed = [a for a in range(params.n_axles) if params.axle_unit[a] == i and params.axle[0, a, A_SMAX] == 0]
-            self.noslip.append(params.axle[:, fixed, A_X].mean(axis=1) if fixed else None)
+            fixed = [a for a in range(params.n_axles) if params.axle_unit[a] == i and params.axle_field("smax")[0, a] == 0]
+            self.noslip.append(params.axle_field("x")[:, fixed].mean(axis=1) if fixed else None)
         self._hints: dict = {}
         self._trail_id = None
         self._sat: dict = {}
@@ -159,7 +159,7 @@ class PathFollowing:
             w0, x0 = state.vel[:, 0, 1], np.zeros(N)
         for k in range(1, U):
             j = k - 1
-            wc = w0 + r[:, j] * (p.coup[:, j, C_XF] - x0)  # coupling j on unit j
+            wc = w0 + r[:, j] * (p.coupling_field("xf")[:, j] - x0)  # coupling j on unit j
             G = state.yaw[:, j] - state.yaw[:, k]
             c, s = np.cos(G), np.sin(G)
             uh[:, k] = c * u - s * wc
@@ -168,7 +168,7 @@ class PathFollowing:
             if self.noslip[k] is not None:  # zero sideslip at unit k's fixed axles (seed 001)
                 w0, x0 = np.zeros(N), self.noslip[k]
             else:  # a unit whose axles all steer: rigid body from its front coupling
-                w0, x0 = vh[:, k], p.coup[:, j, C_XR]
+                w0, x0 = vh[:, k], p.coupling_field("xr")[:, j]
         return uh, vh
 
     def _allocate(self, t_star, lim_t, w):
@@ -210,8 +210,8 @@ class PathFollowing:
             ax = self.unit_axles[i]
             uh, vh = uh_all[:, i], vh_all[:, i]
             uh_s = np.where(np.abs(uh) < self.min_speed, np.where(uh < 0, -self.min_speed, self.min_speed), uh)
-            xh = p.coup[:, i - 1, C_XR]
-            LF = xh - p.unit[:, i, U_XR]
+            xh = p.coupling_field("xr")[:, i - 1]
+            LF = xh - p.unit_field("xr")[:, i]
             left, theta = near[i][0], near[i][1]
             e = left.copy()
             k = i + 1  # the unit this one tows: when its steering is saturated, meet it half-way
@@ -220,10 +220,10 @@ class PathFollowing:
             chi = _wrap(theta - state.yaw[:, i]) - np.arctan(self.gain * e)
             vF = uh_s * np.tan(np.clip(chi, -1.2, 1.2))
             r_star = (vh - vF) / LF
-            xa = p.axle[:, ax, A_X]
+            xa = p.axle_field("x")[:, ax]
             t_star = (vh[:, None] - r_star[:, None] * (xh[:, None] - xa)) / uh_s[:, None]
-            lim = p.axle[:, ax, A_SMAX]
-            w = (xh[:, None] - xa) * p.axle[:, ax, A_CA] * load[:, ax]
+            lim = p.axle_field("smax")[:, ax]
+            w = (xh[:, None] - xa) * p.axle_field("ca")[:, ax] * load[:, ax]
             t, self._sat[i] = self._allocate(t_star, np.tan(lim), w)
             cmd[:, ax] = np.arctan(t)
         return cmd

@@ -106,8 +106,7 @@ import math
 import numpy as np
 
 from .. import dynamics as dyn
-from ..dynamics.params import (A_CA, A_HT, A_KROLL, A_R, A_SMAX, A_X, C_KROLL, G, U_H, U_HS, U_M, U_MS,
-                               Params, build_params)
+from ..dynamics.params import G, Params, build_params
 from ..roads import Route
 from ..vehicles import Unladen
 from .base import ArticTask
@@ -151,7 +150,7 @@ def pbs_lane_change_route(approach_m: float, length_m: float, offset_m: float, e
 def rearmost_roll_coupled_units(params: Params) -> list[int]:
     """The last unit and the trailers ahead of it joined to it by roll-stiff couplings, prime mover excluded."""
     units = [params.n_units - 1]
-    while units[0] > 1 and params.coup[0, units[0] - 1, C_KROLL] > 0:
+    while units[0] > 1 and params.coupling_field("kroll")[0, units[0] - 1] > 0:
         units.insert(0, units[0] - 1)
     return units
 
@@ -162,13 +161,14 @@ def static_rollover_threshold(params: Params, units: list[int], i: int = 0) -> f
     moment of the masses, with the sprung masses' roll on the axles' roll stiffness)."""
     fz = dyn.static_loads(params)[i]  # (A, 2)
     axles = [a for a in range(params.n_axles) if params.axle_unit[a] in units]
-    restoring = float(sum(fz[a].sum() * params.axle[i, a, A_HT] for a in axles))
-    u = params.unit[i]
-    m_unsprung = u[units, U_M] - u[units, U_MS]
-    r_wheel = np.array([np.mean([params.axle[i, a, A_R] for a in axles if params.axle_unit[a] == k]) for k in units])
-    mh = float((u[units, U_MS] * u[units, U_H]).sum() + (m_unsprung * r_wheel).sum())
-    msh = float((u[units, U_MS] * u[units, U_HS]).sum())
-    K = float(sum(params.axle[i, a, A_KROLL] for a in axles)) - G * msh
+    restoring = float(sum(fz[a].sum() * params.axle_field("ht")[i, a] for a in axles))
+    m, ms = params.unit_field("m")[i, units], params.unit_field("ms")[i, units]
+    h, hs = params.unit_field("h")[i, units], params.unit_field("hs")[i, units]
+    m_unsprung = m - ms
+    r_wheel = np.array([np.mean([params.axle_field("r")[i, a] for a in axles if params.axle_unit[a] == k]) for k in units])
+    mh = float((ms * h).sum() + (m_unsprung * r_wheel).sum())
+    msh = float((ms * hs).sum())
+    K = float(sum(params.axle_field("kroll")[i, a] for a in axles)) - G * msh
     if K <= 0:
         return 0.0
     return restoring / (mh + G * msh ** 2 / K) / G
@@ -182,12 +182,12 @@ class LaneChangeTask(ArticTask):
 
     def setup(self):
         c = self.cfg
-        self.limits = self.params.axle[:, self.trailer_steer_axles, A_SMAX]
+        self.limits = self.params.axle_field("smax")[:, self.trailer_steer_axles]
         self.rrcu = rearmost_roll_coupled_units(self.params)
         # for the rollover threshold the prime mover joins when the group rests on its fifth wheel (a
         # semitrailer's kingpin load and roll moment go to the tractor's axles)
-        self.srt_units = ([0] if self.rrcu[0] == 1 and self.params.coup[0, 0, C_KROLL] > 0 else []) + self.rrcu
-        self.steer_x = self.params.axle[0, self.steer_axles_tractor[0], A_X]
+        self.srt_units = ([0] if self.rrcu[0] == 1 and self.params.coupling_field("kroll")[0, 0] > 0 else []) + self.rrcu
+        self.steer_x = self.params.axle_field("x")[0, self.steer_axles_tractor[0]]
         self.last_axle = self.A - 1
         self.peak = np.zeros((self.N, 2))  # steer axle, rearmost roll-coupled unit
         self.failed = np.zeros(self.N, bool)
@@ -255,13 +255,12 @@ class LaneChangeTask(ArticTask):
         return p.with_road(grade, camber)
 
     def on_reset(self, idx):
-        c = self.cfg
         for i in idx:
             tractor = self.params.axle_unit == 0
             scale = np.where(tractor, self.ep["ca_tractor"][i], self.ep["ca_trailer"][i])
-            self.params.axle[i, :, A_CA] *= scale  # the row was just assigned from the cached variant
+            self.params.axle_field("ca")[i, :] *= scale  # the row was just assigned from the cached variant
             self.srt[i] = self._srt_cache[round(float(self.ep["load"][i]), 3)]
-        ms_h = self.params.unit[:, self.rrcu, U_MS] * self.params.unit[:, self.rrcu, U_H]
+        ms_h = self.params.unit_field("ms")[:, self.rrcu] * self.params.unit_field("h")[:, self.rrcu]
         self.weights[idx] = (ms_h / ms_h.sum(axis=1, keepdims=True))[idx]
         self.peak[idx] = 0.0
         self.failed[idx] = False
