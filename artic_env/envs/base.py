@@ -28,7 +28,7 @@ from ..roads import Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
-FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover")
+FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover", "plough_out")
 FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
 
 

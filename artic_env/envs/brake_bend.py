@@ -68,13 +68,14 @@ import math
 import numpy as np
 
 from .. import dynamics as dyn
-from ..control.driver import BrakeProfile
-from ..dynamics.params import A_TBMAX, A_X, G
+from ..dynamics.params import A_TBMAX, G
 from ..roads import Route
-from .base import FAILURE_NAMES, ArticTask
+from .base import FAILURE_NAMES, FAILURES, ArticTask
 from .shells import ArticEnv, ArticVectorEnv
 
 CURVATURE_AHEAD_M = np.array([0.0, 10.0, 20.0, 40.0])  # observed curvature this far ahead of the preview point
+JACKKNIFE, TRAILER_SWING, PLOUGH_OUT, ROLLOVER = (FAILURES.index(k) for k in
+                                                  ("jackknife", "trailer_swing", "plough_out", "rollover"))
 
 
 def brake_groups(task) -> list[np.ndarray]:
@@ -86,11 +87,36 @@ def brake_groups(task) -> list[np.ndarray]:
     return groups
 
 
+def _wrap(a):
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
 class BrakeBendTask(ArticTask):
     env_id = "ArticBrakeBend-v0"
     route_capacity = 1600
+    # final-info keys that evaluators average over episodes (see agents/evaluate.py)
+    episode_metrics = ("stop_distance_m", "max_lateral_deviation_m")
 
     def setup(self):
+        c = self.cfg
+        loads, probs = np.asarray(c["load_fractions"], float), np.asarray(c["load_probabilities"], float)
+        if loads.ndim != 1 or loads.shape != probs.shape or loads.size == 0 or (loads < 0).any() or (loads > 1).any() \
+                or (probs < 0).any() or not math.isclose(probs.sum(), 1.0, abs_tol=1e-6):
+            raise ValueError(f"{self.env_id}: load_fractions (each 0..1) and load_probabilities (summing to 1) "
+                             f"must be lists of one length, got {c['load_fractions']!r} and {c['load_probabilities']!r}")
+        for k in ("trailer_brake_weak_probability", "trailer_brake_failure_probability", "tractor_abs_probability",
+                  "trailer_abs_probability"):
+            if not 0.0 <= c[k] <= 1.0:
+                raise ValueError(f"{self.env_id}: {k} must be within 0..1, got {c[k]!r}")
+        if c["trailer_brake_weak_probability"] + c["trailer_brake_failure_probability"] > 1.0:
+            raise ValueError(f"{self.env_id}: trailer_brake_weak_probability + trailer_brake_failure_probability "
+                             "must not exceed 1")
+        for k in ("steer_brake_factor", "drive_brake_factor", "trailer_brake_factor", "trailer_brake_weak_factor"):
+            if c[k][0] < 0.0:
+                raise ValueError(f"{self.env_id}: {k} must not be negative, got {c[k]!r}")
+        if not 0.0 < c["jackknife_deg"] < 90.0:
+            raise ValueError(f"{self.env_id}: jackknife_deg must be within 0..90, got {c['jackknife_deg']!r}")
+        self._loads, self._load_p = loads, probs / probs.sum()
         self.last_steer = np.zeros(self.N)
         self.groups = brake_groups(self)
         self.G = len(self.groups)
@@ -100,6 +126,9 @@ class BrakeBendTask(ArticTask):
         self.brake_t0 = np.full(self.N, np.nan)
         self.pedal = np.zeros(self.N)
         self.failure = np.zeros(self.N, np.int64)
+        self.abs_m = np.ones((self.N, self.A))  # the vehicle's own ABS: brake multiplier per axle
+        self.abs_axle = np.zeros((self.N, self.A), bool)  # axles with working ABS in this episode
+        self.max_dev = np.zeros(self.N)
 
     @property
     def action_size(self):
@@ -129,11 +158,23 @@ class BrakeBendTask(ArticTask):
         R = rng.uniform(*c["radius_m"])
         side = rng.choice([-1.0, 1.0])
         mu = rng.uniform(*c["mu"])
-        v_cap = math.sqrt(c["entry_lateral_mu_fraction"] * mu * G * R)
+        v_cap = math.sqrt(rng.uniform(*c["entry_lateral_mu_fraction"]) * mu * G * R)
         speed = min(rng.uniform(*c["speed_kmh"]) / 3.6, v_cap)
-        return {"radius": R, "side": side, "mu": mu, "speed": speed,
-                "load": 1.0 if rng.random() < c["laden_probability"] else 0.0,
-                "trailer_brakes": 0.0 if rng.random() < c["trailer_brake_failure_probability"] else 1.0,
+        load = float(self._loads[rng.choice(self._loads.size, p=self._load_p)])
+        T = self.U - 1
+        trailer = rng.uniform(*c["trailer_brake_factor"], size=T)
+        u = rng.random(T)
+        weak = u < c["trailer_brake_weak_probability"]
+        failed = (u >= c["trailer_brake_weak_probability"]) & \
+            (u < c["trailer_brake_weak_probability"] + c["trailer_brake_failure_probability"])
+        trailer = np.where(weak, rng.uniform(*c["trailer_brake_weak_factor"], size=T), trailer)
+        trailer = np.where(failed, 0.0, trailer)
+        abs_units = np.concatenate([[rng.random() < c["tractor_abs_probability"]],
+                                    rng.random(T) < c["trailer_abs_probability"]]).astype(float)
+        return {"radius": R, "side": side, "mu": mu, "speed": speed, "load": load,
+                "steer_brake": rng.uniform(*c["steer_brake_factor"]),
+                "drive_brake": rng.uniform(*c["drive_brake_factor"]),
+                "trailer_brake": trailer, "abs": abs_units,
                 "brake_at_m": c["approach_m"] + rng.uniform(*c["brake_after_entry_m"])}
 
     def make_route(self, ep):
@@ -142,17 +183,38 @@ class BrakeBendTask(ArticTask):
         return Route([{"straight": {"length_m": self.cfg["approach_m"]}}, {"arc": {"radius_m": R, "angle_deg": ang}}],
                      ds=0.5, tail_m=100.0, lead_m=80.0)
 
+    def brake_factors(self, idx) -> np.ndarray:
+        """Each axle's brake capacity relative to its vehicle data (len(idx), A) for this episode."""
+        p, ep = self.params, self.ep
+        f = np.ones((len(idx), self.A))
+        unit = p.axle_unit
+        f[:, self.groups[0]] = ep["steer_brake"][idx, None]
+        f[:, self.groups[1]] = ep["drive_brake"][idx, None]
+        for a in range(self.A):
+            if unit[a] >= 1:
+                f[:, a] = ep["trailer_brake"][idx, unit[a] - 1]
+        return f
+
     def on_reset(self, idx):
         self.brake_t0[idx] = np.nan
         self.pedal[idx] = 0.0
         self.failure[idx] = 0
+        self.max_dev[idx] = 0.0
         self.last_steer[idx] = 0.0  # no steering command yet in a new episode
+        # brake capacity per axle: the vehicle data's (sized for the laden vehicle) times the episode's factors;
+        # reset_envs has just copied the unscaled row in, so this does not accumulate
+        self.params.axle[idx, :, A_TBMAX] *= self.brake_factors(idx)
+        self.abs_m[idx] = 1.0
+        self.abs_axle[idx] = self.ep["abs"][idx][:, self.params.axle_unit] > 0.5
         self.driver.steer(self.state, self.geo["axle"][:, 0])  # locate the preview point for the first observation
 
     def reset_info(self, i):
-        return {"speed_kmh": float(self.state.vel[i, 0, 0] * 3.6), "mu": float(self.ep["mu"][i]),
-                "laden": bool(self.ep["load"][i] > 0.5), "trailer_brakes": bool(self.ep["trailer_brakes"][i] > 0.5),
-                "radius_m": float(self.ep["radius"][i])}
+        ep = self.ep
+        return {"speed_kmh": float(self.state.vel[i, 0, 0] * 3.6), "mu": float(ep["mu"][i]),
+                "load_fraction": float(ep["load"][i]), "radius_m": float(ep["radius"][i]),
+                "steer_brake_factor": float(ep["steer_brake"][i]), "drive_brake_factor": float(ep["drive_brake"][i]),
+                "trailer_brake_factor": ep["trailer_brake"][i].tolist(),
+                "abs": [bool(x > 0.5) for x in ep["abs"][i]]}
 
     def apply_action(self, a):
         st, p, c = self.state, self.params, self.cfg
@@ -168,8 +230,11 @@ class BrakeBendTask(ArticTask):
         steer[:, self.steer_axles_tractor] = (delta + a[:, 0] * math.radians(c["steer_correction_max_deg"]))[:, None]
         drive, service = self.driver.speed(st, self.ep["speed"])
         mod = np.clip(1.0 + a[:, 1:], 0.0, 1.0)[:, self.group_of_axle]  # (N, A)
-        trailer_ok = np.where(p.axle_unit[None, :] >= 1, self.ep["trailer_brakes"][:, None], 1.0)
-        demand = self.pedal[:, None] * p.axle[:, :, A_TBMAX] * trailer_ok * mod
+        # the vehicle's own ABS (where it works): releases an axle whose wheels slip beyond the target
+        slip = st.tyre[..., dyn.T_SLIP].min(axis=2)
+        self.abs_m = np.where(self.abs_axle & braking[:, None],
+                              np.clip(self.abs_m + c["abs_gain"] * (slip - c["abs_slip_target"]), 0.0, 1.0), 1.0)
+        demand = self.pedal[:, None] * p.axle[:, :, A_TBMAX] * self.abs_m * mod
         self.last_steer = np.array(delta, dtype=float)
         return dyn.Inputs(steer, np.where(braking, 0.0, drive), np.where(braking[:, None, None], demand[:, :, None], service))
 
@@ -191,11 +256,43 @@ class BrakeBendTask(ArticTask):
             (self.last_steer / 0.2)[:, None], st.acc[:, 0, :] / G], axis=1)
         return obs
 
+    def yaw_departure(self) -> np.ndarray:
+        """Each unit's heading minus the route's heading at the point of the route nearest its CG (N, U), rad
+        (uses the segment indices of the last ``unit_lane_errors`` call)."""
+        seg = self._lane_hints[:, 0::2]
+        hd = np.take_along_axis(self.routes.heading, seg, axis=1)
+        return _wrap(self.state.yaw - hd)
+
+    def classify(self, info: dict, deviation: np.ndarray) -> np.ndarray:
+        """Failure code per environment (index into FAILURES), 0 while none; see the module docstring."""
+        c = self.cfg
+        fail = np.zeros(self.N, np.int64)
+        if self.C:
+            art = np.abs(np.radians(info["articulation_deg"]))
+            over = art.max(axis=1) > math.radians(c["jackknife_deg"])
+            j = art.argmax(axis=1)
+            dep = np.abs(self.yaw_departure())
+            rows = np.arange(self.N)
+            # the axle groups that carry coupling j's two units: the front unit's rear axles (the tractor's
+            # drive group for j = 0, else the unit's group) and the rear unit's
+            locked = self.group_slip() < c["locked_slip"]
+            front_g = np.where(j == 0, 1, j + 1)
+            front_slides, rear_slides = locked[rows, front_g], locked[rows, j + 2]
+            front_leads = np.where(front_slides != rear_slides, front_slides, dep[rows, j] >= dep[rows, j + 1])
+            fail[over] = np.where(front_leads[over], JACKKNIFE, TRAILER_SWING)
+        else:
+            over = np.zeros(self.N, bool)
+        fail[(deviation > c["max_lateral_deviation_m"]) & ~over] = PLOUGH_OUT
+        fail[info["rollover"]] = ROLLOVER
+        return fail
+
     def evaluate(self, prev, info):
         c = self.cfg
         st = self.state
         half = c["lane_half_width_m"]
-        fail = self.lane_failures(info)
+        deviation = np.abs(self.unit_lane_errors()).max(axis=1)
+        self.max_dev = np.maximum(self.max_dev, deviation)
+        fail = self.classify(info, deviation)
         braking = ~np.isnan(self.brake_t0)
         success = braking & (st.vel[:, 0, 0] * 3.6 < c["success_speed_kmh"]) & (fail == 0)
         du = np.maximum(prev.vel[:, 0, 0] - st.vel[:, 0, 0], 0.0)
@@ -206,6 +303,9 @@ class BrakeBendTask(ArticTask):
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
         info["failure"] = FAILURE_NAMES[fail]
         info["brake_level"] = self.pedal.copy()
+        info["yaw_departure_deg"] = np.degrees(self.yaw_departure())
+        info["lateral_deviation_m"] = deviation
+        info["max_lateral_deviation_m"] = self.max_dev.copy()
         s_front = self.driver.front_s()
         info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], -1.0)  # -1 until stopped
         return reward, (fail > 0) | success, success
