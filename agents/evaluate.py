@@ -5,9 +5,22 @@
 
 Episode i runs in environment i of one native vector env reset with ``seed`` (so environment i is
 seeded ``seed + i``): every controller sees the same episodes. Only each environment's first episode
-counts. Per controller: success_rate, jackknife_rate, rollover_rate, mean_return, max_offtracking_m
-(mean over episodes of each episode's maximum), max_articulation_deg (likewise), stop_distance_m (mean
-over successful stops, where the env reports it), episodes and seed.
+counts. Per controller:
+
+- ``success_rate``; ``failure_rates``: the fraction of episodes that ended in each kind of failure
+  (the env's ``info['failure']`` at the episode's end; the kinds are the task's ``failure_kinds`` when it
+  lists them, e.g. jackknife, trailer_swing, plough_out, rollover for ArticBrakeBend-v0; for an env
+  without ``info['failure']`` jackknife and rollover from its termination flags);
+- ``jackknife_rate``: episodes whose articulation passed the env's ``jackknife_deg`` at any time (also
+  those that went on to another outcome), ``rollover_rate`` likewise;
+- ``*_ci95``: Wilson 95 % score intervals [low, high] of each of these rates;
+- ``mean_return``, ``max_offtracking_m`` (mean over episodes of each episode's maximum),
+  ``max_articulation_deg`` (likewise), ``stop_distance_m`` (mean over successful stops, where the env
+  reports it);
+- per-task metrics: the mean over episodes of each final-info key the task lists in ``episode_metrics``
+  (or, for a task without that attribute, of those of ``DEFAULT_EPISODE_METRICS`` it reports), e.g.
+  ``rearward_amplification`` for ArticLaneChange-v0; non-finite values are left out of the mean;
+- ``episodes`` and ``seed``.
 """
 from __future__ import annotations
 
@@ -72,10 +85,32 @@ def make(controller: str, env):
     return make_controller(controller, env)
 
 
+# final-info keys averaged over episodes for tasks that do not list their own ``episode_metrics``
+DEFAULT_EPISODE_METRICS = ("rearward_amplification", "high_speed_offtracking_m", "route_progress")
+# failure kinds reported for a task that does not list its ``failure_kinds``
+DEFAULT_FAILURE_KINDS = ("jackknife", "trailer_swing", "left_lane", "rollover")
+Z95 = 1.959963984540054  # two-sided 95 % normal quantile
+
+
+def wilson_interval(k: float, n: int, z: float = Z95) -> list[float]:
+    """Wilson score interval [low, high] of a proportion with ``k`` successes in ``n`` trials."""
+    if n <= 0:
+        raise ValueError(f"wilson_interval: need at least one trial, got n={n}")
+    if not 0 <= k <= n:
+        raise ValueError(f"wilson_interval: k={k} outside 0..{n}")
+    p = k / n
+    den = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / den
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    low = 0.0 if k == 0 else max(0.0, centre - half)  # (exact at the ends, not rounding noise)
+    high = 1.0 if k == n else min(1.0, centre + half)
+    return [float(low), float(high)]
+
+
 def evaluate(env_id: str, controller: str, episodes: int = 100, seed: int = 0, env_kwargs: dict | None = None,
              record: int = 0) -> tuple[dict, list]:
-    """Run ``episodes`` episodes; returns the metrics and, for the first ``record`` episodes, time
-    histories (t, tractor and rearmost rear-end xy, articulation, speed)."""
+    """Run ``episodes`` episodes; returns the metrics (see the module docstring) and, for the first
+    ``record`` episodes, time histories (t, tractor and rearmost rear-end xy, articulation, speed)."""
     import gymnasium as gym
 
     import artic_env  # noqa: F401
@@ -87,8 +122,11 @@ def evaluate(env_id: str, controller: str, episodes: int = 100, seed: int = 0, e
     N = episodes
     done = np.zeros(N, bool)
     ret = np.zeros(N)
-    out = {k: np.zeros(N) for k in ("success", "jackknife", "rollover", "max_off", "max_art", "stop")}
+    out = {k: np.zeros(N) for k in ("success", "max_off", "max_art", "stop")}
     out["stop"][:] = np.nan
+    failure = np.full(N, "none", dtype=object)
+    metric_keys = list(getattr(task, "episode_metrics", DEFAULT_EPISODE_METRICS))
+    metrics = {}  # final-info key -> (N,) values at each episode's end (NaN where not reported)
     jack = np.zeros(N, bool)
     roll = np.zeros(N, bool)
     hist = [{"t": [], "xy0": [], "xyr": [], "art": [], "speed": []} for _ in range(min(record, N))]
@@ -116,26 +154,78 @@ def evaluate(env_id: str, controller: str, episodes: int = 100, seed: int = 0, e
             if "stop_distance_m" in fi:
                 sd = fi["stop_distance_m"][new]
                 out["stop"][new] = np.where(sd >= 0, sd, np.nan)
+            if "failure" in fi:
+                failure[new] = fi["failure"][new]
+            else:  # envs that only terminate on jack-knife or rollover
+                failure[new] = np.where(fi["rollover"][new], "rollover",
+                                        np.where(fi["jackknife"][new] & term[new], "jackknife", "none"))
+            for key in metric_keys:
+                if key in fi and key != "stop_distance_m":
+                    col = metrics.setdefault(key, np.full(N, np.nan))
+                    col[new] = np.asarray(fi[key], dtype=float).reshape(N, -1)[new].mean(axis=1)
         done |= term | trunc
         if done.all():
             break
     env.close()
     name = getattr(ctrl, "name", controller)
     stops = out["stop"][~np.isnan(out["stop"])]
-    res = {"controller": name, "success_rate": float(out["success"].mean()), "jackknife_rate": float(jack.mean()),
-           "rollover_rate": float(roll.mean()), "mean_return": float(ret.mean()),
+    kinds = list(getattr(task, "failure_kinds", DEFAULT_FAILURE_KINDS if "failure" in task.last_info
+                         else ("jackknife", "rollover")))
+    seen = sorted(set(failure[failure != "none"]) - set(kinds))
+    kinds += seen  # a kind the task did not list still shows up
+    n_fail = {k: int((failure == k).sum()) for k in kinds}
+    n_succ = int(out["success"].sum())
+    res = {"controller": name, "success_rate": n_succ / N,
+           "failure_rates": {k: v / N for k, v in n_fail.items()},
+           "jackknife_rate": float(jack.mean()), "rollover_rate": float(roll.mean()),
+           "mean_return": float(ret.mean()),
            "max_offtracking_m": float(out["max_off"].mean()), "max_articulation_deg": float(out["max_art"].mean()),
-           "stop_distance_m": float(stops.mean()) if stops.size else None, "episodes": int(N), "seed": int(seed)}
+           "stop_distance_m": float(stops.mean()) if stops.size else None}
+    for key, col in metrics.items():
+        ok = np.isfinite(col)
+        res[key] = float(col[ok].mean()) if ok.any() else None
+    res["task_metrics"] = list(metrics)
+    res["success_rate_ci95"] = wilson_interval(n_succ, N)
+    res["failure_rates_ci95"] = {k: wilson_interval(v, N) for k, v in n_fail.items()}
+    res["jackknife_rate_ci95"] = wilson_interval(int(jack.sum()), N)
+    res["rollover_rate_ci95"] = wilson_interval(int(roll.sum()), N)
+    res["episodes"] = int(N)
+    res["seed"] = int(seed)
     return res, hist
 
 
-def print_table(results: list[dict]) -> None:
-    cols = ["success_rate", "jackknife_rate", "rollover_rate", "mean_return", "max_offtracking_m",
-            "max_articulation_deg", "stop_distance_m"]
-    print(f"{'controller':32s} " + " ".join(f"{c[:14]:>14s}" for c in cols))
+def table_rows(results: list[dict]) -> tuple[list[str], list[list[str]]]:
+    """Headers and rows of the console table: one column per rate, failure kind (``fail:<kind>``),
+    metric and per-task metric that any of the results has."""
+    kinds: list[str] = []
+    extra: list[str] = []
     for r in results:
-        vals = [("-" if r[c] is None else f"{r[c]:.3f}") for c in cols]
-        print(f"{r['controller'][:32]:32s} " + " ".join(f"{v:>14s}" for v in vals))
+        kinds += [k for k in r.get("failure_rates", {}) if k not in kinds]
+        extra += [k for k in r.get("task_metrics", []) if k not in extra]
+    cols = (["success_rate"] + [f"fail:{k}" for k in kinds]
+            + ["jackknife_rate", "rollover_rate", "mean_return", "max_offtracking_m", "max_articulation_deg",
+               "stop_distance_m"] + extra)
+    rows = []
+    for r in results:
+        vals = []
+        for c in cols:
+            v = r.get("failure_rates", {}).get(c[5:]) if c.startswith("fail:") else r.get(c)
+            vals.append("-" if v is None else f"{v:.3f}")
+        rows.append([r["controller"]] + vals)
+    return ["controller"] + cols, rows
+
+
+def print_table(results: list[dict]) -> None:
+    headers, rows = table_rows(results)
+    widths = [max(len(h), *(len(row[j]) for row in rows)) for j, h in enumerate(headers)]
+    line = lambda cells: "  ".join(c.ljust(w) if j == 0 else c.rjust(w)  # noqa: E731
+                                   for j, (c, w) in enumerate(zip(cells, widths)))
+    print(line(headers))
+    for row in rows:
+        print(line(row))
+    if results:
+        n = results[0]["episodes"]
+        print(f"({n} episodes from seed {results[0]['seed']}; Wilson 95 % intervals of the rates in the JSON)")
 
 
 def plot(histories: dict, path: str | os.PathLike, title: str) -> None:

@@ -3,11 +3,25 @@
 ## Description
 A combination (default ``tractor-semitrailer``) drives into a bend and, at a random point in it, the
 driver stands on the brakes: the pedal goes straight to the full capacity of every brake within
-``brake_ramp_s`` (seed 000 section VI; the Swedish PBS "braking stability in a turn"). Radius, entry
-speed, road friction (0.2 to 0.9), load (laden or empty trailers) and whether the trailer brakes work
-are randomised. Locking the drive axle jack-knifes the combination, locking the trailer axles swings
-the trailer, locking the steer axle ploughs it out of the lane. The agent is a stability controller:
-it corrects the driver's steering and modulates the brakes of each axle group.
+``brake_ramp_s`` (seed 000 section VI; the Swedish PBS "braking stability in a turn", which brakes from
+80 km/h entering a bend of about 200 m radius and allows about 4 m of lateral deviation). Radius (150 to
+400 m), entry speed (60 to 90 km/h, capped so that the bend uses 50 to 80 % of the road friction laterally)
+and road friction (0.2 to 0.9) are randomised, and so are the brakes, as a fleet's are:
+
+- each axle's brake capacity is its vehicle data's (sized for the laden vehicle) times a per-episode
+  factor, not proportional to the load: trailers are empty, part-laden or laden (``load_fractions``),
+  so an empty trailer's brakes lock early;
+- steer-axle brakes limited or disconnected (``steer_brake_factor`` from 0), drive-axle bias
+  (``drive_brake_factor`` up to 1.4);
+- each trailing unit's brakes normal, weak (``trailer_brake_weak_probability``) or failed
+  (``trailer_brake_failure_probability``);
+- a working ABS only on some units (``tractor_abs_probability``, ``trailer_abs_probability``): on a unit
+  without one the plain driver locks the wheels; a working ABS releases an axle whose most-slipping wheel
+  passes ``abs_slip_target``.
+
+Locking the drive axle jack-knifes the combination, locking the trailer axles swings the trailer,
+locking the steer axle ploughs it off the road. The agent is a stability controller on top of whatever
+ABS works: it corrects the driver's steering and modulates the brakes of each axle group.
 
 ## Action space
 ``Box(-1, 1, (U + 2,))`` for U units (4 for the tractor-semitrailer):
@@ -19,11 +33,11 @@ it corrects the driver's steering and modulates the brakes of each axle group.
 | 2 | brake modulation, tractor drive axle(s) | as above |
 | 3 ... | brake modulation, the axles of each trailing unit | as above |
 
-Zero action is the plain driver (no assistance). Finite out-of-range actions are clipped; NaN or
-infinite actions raise ValueError.
+Zero action is the plain driver (no assistance beyond the vehicle's own ABS, where it works). Finite
+out-of-range actions are clipped; NaN or infinite actions raise ValueError.
 
 ## Observation space
-``Box(-10, 10, (n,), float32)``, on-board signals only (no road friction):
+``Box(-10, 10, (n,), float32)``, on-board signals only (no road friction, no brake factors):
 
 | index | observation | normalisation |
 |---|---|---|
@@ -32,34 +46,76 @@ infinite actions raise ValueError.
 | then C | articulation angle of each coupling | / 0.5 rad |
 | then C | articulation rate of each coupling | / 0.5 rad/s |
 | then G | mean wheel slip of each brake group, (omega R - u)/max(u, 0.5 m/s) | as is (-1 locked) |
-| then 2 | lateral error (left +) and heading error of the driver's preview point to the lane | / half width, / 0.2 rad |
+| then 2 | lateral error (left +) and heading error of the driver's preview point to the lane | / ``lane_half_width_m``, / 0.2 rad |
 | then 4 | route curvature 0, 10, 20, 40 m ahead of the driver's preview point | x 100 m |
 | then 2 | driver's brake demand (0..1) and steer angle | as is, / 0.2 rad |
 | then 2 | tractor longitudinal and lateral acceleration | / g |
 
 ## Rewards
 Per step: ``reward_speed`` x speed shed (m/s), minus ``reward_lane`` x (lane error / half width)^2,
-minus ``reward_articulation`` x ((|articulation| - soft) / soft)^2 beyond ``soft_articulation_deg``;
-``reward_success`` on success, ``reward_failure`` on failure.
+minus ``reward_articulation`` x ((|articulation| - soft) / soft)^2 beyond ``soft_articulation_deg``,
+minus ``reward_time`` per step while braking (the speed shed adds up to the same whatever the stopping
+distance; this term makes shorter stops worth more); ``reward_success`` on success, ``reward_failure`` on failure.
 
 ## Starting state
 In line on the straight approach at the entry speed, ``approach_m`` before the bend.
 
 ## Episode end
-Terminates on success (tractor below ``success_speed_kmh`` inside the lane, braking done), jack-knife
-(|articulation| > ``jackknife_deg``), rollover, or leaving the lane (any unit's CG or rear end more than
-``lane_half_width_m`` from the lane centre; a trailer leaving first is reported as trailer swing).
-Truncated after ``max_episode_steps`` (400, 20 s). ``info['is_success']``, ``info['failure']``
-(none, jackknife, trailer_swing, left_lane, rollover).
+Success: the tractor below ``success_speed_kmh`` after braking, with no failure. Failure terminates the
+episode; ``info['failure']`` says what happened. Two signals tell a jack-knife from a trailer swing:
+which unit's axles are sliding (an axle group is locked when its mean wheel slip is below
+``locked_slip``) and which unit's heading has left the route's heading at its own position
+(``info['yaw_departure_deg']``, the integral of the unit's yaw rate minus the path's). For the coupling
+that folds most, with its *front* unit (the tractor for the first coupling) and its *rear* unit:
+
+- ``jackknife``: the front unit rotates into the one behind it. Either |articulation| beyond
+  ``jackknife_deg`` (15 degrees: the steady articulation of these bends is below 4 degrees; the bodies
+  meet near 90) with the front unit's rear axles (the tractor's drive group) locked and the rear unit's
+  not; or any unit's CG or rear end beyond ``max_lateral_deviation_m`` while the articulation is still
+  below the limit, with the tractor's rear sliding out the same way under a steer axle that still grips
+  and the front unit's heading departing more.
+- ``trailer_swing``: the rear unit swings out: articulation beyond ``jackknife_deg`` with its axle
+  group locked and the front unit's rear axles not; or off the road (as above) with the rear unit's
+  axles sliding, the front unit's rear axles not, and the rear unit's heading departing more (a swinging
+  trailer's rear end reaches the road edge before the articulation reaches 15 degrees, because it drags
+  the tractor round with it).
+- at the articulation limit with both or neither group locked, the unit whose heading departed more is
+  the one that rotated (front: ``jackknife``, rear: ``trailer_swing``). On seeds 0-999 with the plain
+  driver the drive group was locked in every jack-knife and the trailer group in 99 % of the trailer
+  swings; the rotating unit's heading had departed 12-17 degrees from the route on average, the other's
+  about 3. The spin went either way round (not always into the bend), so the sign of the articulation
+  relative to the bend is not used.
+- ``plough_out``: any unit's CG or rear end further than ``max_lateral_deviation_m`` (4 m, the Swedish
+  PBS limit) from the lane centre with the articulation below ``jackknife_deg`` and no single unit
+  rotating away as above: the steer axle locked (it ploughs straight on), every axle locked (it slides
+  off as a whole) or too fast for the bend.
+- ``rollover``: every wheel of one side of a unit has lifted (``artic_env.metrics.rollover_flags``),
+  whatever else happened.
+
+Truncated after ``max_episode_steps`` (400, 20 s). ``info['is_success']``, ``info['failure']`` (none,
+jackknife, trailer_swing, plough_out, rollover), ``info['yaw_departure_deg']`` (U,),
+``info['lateral_deviation_m']`` and ``info['max_lateral_deviation_m']`` (largest over the units and
+over the episode so far), ``info['stop_distance_m']`` (at success, from where the driver braked; -1 before).
+``reset`` returns the episode's parameters in its info (speed, mu, load fraction, radius, brake factors,
+working ABS per unit).
 
 ## Arguments
 ``gymnasium.make("ArticBrakeBend-v0", vehicle="tractor-semitrailer", model="yaw-roll", render_mode=None,
 **overrides)``; ``model="spatial"`` runs seed 000's 6-DOF model; every key of
-``configs/envs/ArticBrakeBend-v0.yaml`` can be overridden, e.g.
-``mu=[0.3, 0.3]``, ``laden_probability=1.0``.
+``configs/envs/ArticBrakeBend-v0.yaml`` can be overridden, e.g. ``mu=[0.3, 0.3]``,
+``load_fractions=[1.0], load_probabilities=[1.0]``, ``tractor_abs_probability=1.0``.
 
 ## Version history
-- v0: first release.
+- v0 (issue 9): the episode no longer ends at the first lane exit (1.75 m, before any articulation
+  could grow: the plain driver never jack-knifed and EBS succeeded in 98-99 %) but at the Swedish PBS
+  4 m deviation; failures are classified as jackknife / trailer_swing / plough_out / rollover by
+  locked axle groups and yaw departure (``left_lane`` is no longer reported here); ``jackknife_deg`` 30 -> 15; braking randomised as fleets
+  brake (per-axle capacity factors, part loads, weak or failed trailer brakes, ABS only on some units;
+  ``laden_probability`` replaced by ``load_fractions`` / ``load_probabilities``); entry speed 60-90 km/h
+  at 50-80 % lateral friction use; the reward gains ``reward_time`` per braking step. The observation
+  and action layouts are unchanged (shipped models load, but were trained on the first release and no
+  longer match the task).
+- v0 (first release).
 """
 from __future__ import annotations
 
@@ -94,8 +150,10 @@ def _wrap(a):
 class BrakeBendTask(ArticTask):
     env_id = "ArticBrakeBend-v0"
     route_capacity = 1600
-    # final-info keys that evaluators average over episodes (see agents/evaluate.py)
-    episode_metrics = ("stop_distance_m", "max_lateral_deviation_m")
+    # what agents/evaluate.py reports: the failure kinds of info['failure'], and final-info keys averaged over
+    # episodes (stop_distance_m is reported separately, over successful stops)
+    failure_kinds = ("jackknife", "trailer_swing", "plough_out", "rollover")
+    episode_metrics = ("max_lateral_deviation_m",)
 
     def setup(self):
         c = self.cfg
@@ -267,10 +325,11 @@ class BrakeBendTask(ArticTask):
         """Failure code per environment (index into FAILURES), 0 while none; see the module docstring."""
         c = self.cfg
         fail = np.zeros(self.N, np.int64)
+        off_road = deviation > c["max_lateral_deviation_m"]
         if self.C:
             art = np.abs(np.radians(info["articulation_deg"]))
             over = art.max(axis=1) > math.radians(c["jackknife_deg"])
-            j = art.argmax(axis=1)
+            j = art.argmax(axis=1)  # the coupling that folds most
             dep = np.abs(self.yaw_departure())
             rows = np.arange(self.N)
             # the axle groups that carry coupling j's two units: the front unit's rear axles (the tractor's
@@ -278,11 +337,19 @@ class BrakeBendTask(ArticTask):
             locked = self.group_slip() < c["locked_slip"]
             front_g = np.where(j == 0, 1, j + 1)
             front_slides, rear_slides = locked[rows, front_g], locked[rows, j + 2]
-            front_leads = np.where(front_slides != rear_slides, front_slides, dep[rows, j] >= dep[rows, j + 1])
+            front_turns = dep[rows, j] >= dep[rows, j + 1]  # the front unit's heading left the route's more
+            front_leads = np.where(front_slides != rear_slides, front_slides, front_turns)
             fail[over] = np.where(front_leads[over], JACKKNIFE, TRAILER_SWING)
+            # off the road before the articulation limit: a unit rotating away on its own sliding axles took
+            # it there (the tractor's rear sliding out under a steer axle that still grips: jack-knife; the
+            # trailer's axles sliding under a tractor that still holds: trailer swing); otherwise it ploughed
+            exit_ = off_road & ~over
+            steer_grips = (j > 0) | ~locked[:, 0]
+            fail[exit_] = PLOUGH_OUT
+            fail[exit_ & front_slides & ~rear_slides & front_turns & steer_grips] = JACKKNIFE
+            fail[exit_ & rear_slides & ~front_slides & ~front_turns] = TRAILER_SWING
         else:
-            over = np.zeros(self.N, bool)
-        fail[(deviation > c["max_lateral_deviation_m"]) & ~over] = PLOUGH_OUT
+            fail[off_road] = PLOUGH_OUT
         fail[info["rollover"]] = ROLLOVER
         return fail
 
@@ -299,6 +366,7 @@ class BrakeBendTask(ArticTask):
         art = np.abs(info["articulation_deg"]).max(axis=1) if self.C else np.zeros(self.N)
         soft = c["soft_articulation_deg"]
         reward = (c["reward_speed"] * du - c["reward_lane"] * (info["lane_error_m"] / half) ** 2
+                  - np.where(braking, c["reward_time"], 0.0)
                   - c["reward_articulation"] * (np.maximum(art - soft, 0.0) / soft) ** 2
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
         info["failure"] = FAILURE_NAMES[fail]

@@ -37,6 +37,7 @@ params:
   success_speed_kmh: 5.0        # slowed below this inside the lane with no failure: success
   reward_speed: 0.2             # per m/s of speed shed in a step
   reward_lane: 0.05             # times (lane error / half width)^2 per step
+  reward_time: 0.02             # per step while braking (shorter stops are better)
   reward_articulation: 0.2      # times ((|articulation| - soft) / soft)^2 per step beyond the soft limit
   reward_success: 10.0
   reward_failure: -10.0
