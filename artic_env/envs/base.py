@@ -28,6 +28,8 @@ from ..roads import Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
+# failure codes (index) and names: left_lane is ArticSplitBrake-v0's lane exit (lane_failures), plough_out
+# ArticBrakeBend-v0's road exit without a unit rotating away (appended, so the older codes keep their values)
 FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover", "plough_out")
 FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
 
