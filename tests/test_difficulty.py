@@ -97,3 +97,11 @@ def test_failure_classes_follow_the_locked_axles():
     # ABS on every unit: neither
     s, f, *_ = first_episode_outcomes(PlainDriver, n, tractor_abs_probability=1.0, trailer_abs_probability=1.0)
     assert rate(f, "jackknife", "trailer_swing") <= 0.05 and s.mean() >= 0.9
+
+
+def test_bad_brake_randomisation_is_an_error():
+    import pytest
+    for kw in (dict(load_probabilities=[0.5, 0.5, 0.5]), dict(trailer_brake_weak_probability=0.95),
+               dict(steer_brake_factor=[-0.5, 0.5]), dict(locked_slip=0.2), dict(jackknife_deg=95.0)):
+        with pytest.raises(ValueError):
+            ArticBrakeBendVectorEnv(2, **kw)

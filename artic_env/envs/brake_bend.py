@@ -172,6 +172,11 @@ class BrakeBendTask(ArticTask):
         for k in ("steer_brake_factor", "drive_brake_factor", "trailer_brake_factor", "trailer_brake_weak_factor"):
             if c[k][0] < 0.0:
                 raise ValueError(f"{self.env_id}: {k} must not be negative, got {c[k]!r}")
+        for k, lo, hi in (("locked_slip", -1.0, 0.0), ("abs_slip_target", -1.0, 0.0)):
+            if not lo < c[k] < hi:
+                raise ValueError(f"{self.env_id}: {k} must be within {lo}..{hi} (a braking wheel slip), got {c[k]!r}")
+        if c["abs_gain"] <= 0.0 or c["max_lateral_deviation_m"] <= 0.0:
+            raise ValueError(f"{self.env_id}: abs_gain and max_lateral_deviation_m must be positive")
         if not 0.0 < c["jackknife_deg"] < 90.0:
             raise ValueError(f"{self.env_id}: jackknife_deg must be within 0..90, got {c['jackknife_deg']!r}")
         self._loads, self._load_p = loads, probs / probs.sum()
