@@ -5,8 +5,10 @@ A combination (default ``tractor-semitrailer``) drives into a bend and, at a ran
 driver stands on the brakes: the pedal goes straight to the full capacity of every brake within
 ``brake_ramp_s`` (seed 000 section VI; the Swedish PBS "braking stability in a turn", which brakes from
 80 km/h entering a bend of about 200 m radius and allows about 4 m of lateral deviation). Radius (150 to
-400 m), entry speed (60 to 90 km/h, capped so that the bend uses 50 to 80 % of the road friction laterally)
-and road friction (0.2 to 0.9) are randomised, and so are the brakes, as a fleet's are:
+400 m), entry speed (60 to 90 km/h, capped so that the bend uses at most a fraction drawn from 50 to 80 %
+of the road friction laterally) and road friction (0.2 to 0.9) are randomised, and so are the brakes, in
+the ways a fleet's differ (with defects far more frequent than at a roadside check: the task is about the
+vehicles that get into trouble):
 
 - each axle's brake capacity is its vehicle data's (sized for the laden vehicle) times a per-episode
   factor, not proportional to the load: trailers are empty, part-laden or laden (``load_fractions``),

@@ -11,7 +11,8 @@ params:
   entry_lateral_mu_fraction: [0.5, 0.8]  # ... this range
   mu: [0.2, 0.9]                # road friction (not observed)
   # braking as fleets brake: capacity per axle fixed by the vehicle data (sized for the laden vehicle),
-  # not by the load, scaled per episode by these factors (uniform in [low, high])
+  # not by the load, scaled per episode by these factors (uniform in [low, high]); defects are far more
+  # frequent here than on the road (the task samples the vehicles that get into trouble)
   load_fractions: [0.0, 0.5, 1.0]          # payload fraction of the trailers (empty, part-laden, laden) ...
   load_probabilities: [0.4, 0.2, 0.4]      # ... drawn with these probabilities
   steer_brake_factor: [0.0, 0.7]           # steer-axle brakes: limited (limiting valves) or disconnected
