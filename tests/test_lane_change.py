@@ -110,7 +110,7 @@ def _episodes(controller, vehicle="a-triple", n=N, record=0):
         if new.any():
             fi = infos["final_info"]
             out["success"][new] = fi["is_success"][new]
-            for k in task.final_metrics:
+            for k in task.episode_metrics:
                 out[k][new] = fi[k][new]
             out["steer_peak_g"][new] = fi["steer_axle_peak_g"][new]
         done |= term | trunc
@@ -121,7 +121,7 @@ def _episodes(controller, vehicle="a-triple", n=N, record=0):
 
 
 def test_unsteered_a_triple_amplifies_and_fails_and_ra_feedback_does_much_better():
-    assert LaneChangeTask.final_metrics == ("rearward_amplification", "hsto_m")
+    assert LaneChangeTask.episode_metrics == ("rearward_amplification", "hsto_m")
     un, hist = _episodes("unsteered", record=4)
     # the manoeuvre of the standards: steer-axle peak about 0.15 g, its energy at 0.4 Hz
     assert 0.13 < np.median(un["steer_peak_g"]) < 0.17

@@ -28,7 +28,9 @@ from ..roads import Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
-FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover")
+# failure codes (index) and names: left_lane is ArticSplitBrake-v0's lane exit (lane_failures), plough_out
+# ArticBrakeBend-v0's road exit without a unit rotating away (appended, so the older codes keep their values)
+FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover", "plough_out")
 FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
 
 
@@ -70,6 +72,8 @@ class ArticTask:
     # the task's action steers trailer axles: a vehicle without steerable axles on its trailing units is
     # refused by __init__ with a ValueError (rather than failing on the first step)
     requires_steerable_trailer_axles: bool = False
+    # final-info keys that are the task's own results per episode (``artic evaluate`` reports their means)
+    episode_metrics: tuple[str, ...] = ()
 
     def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
                  **kwargs):

@@ -79,7 +79,7 @@ the front axle reaches the end of the route (``approach_m`` + one manoeuvre leng
 truncated after ``max_episode_steps``. ``info`` carries, at every step, the running
 ``rearward_amplification`` (before the manoeuvre it divides by at least 0.02 g), ``hsto_m``,
 ``steer_axle_peak_g``, ``srt_g`` (the estimate above) and ``ra_limit`` (``ra_limit_per_srt`` x SRT); at the
-episode's end (``final_info``) they are its results. The class attribute ``final_metrics`` names the two the
+episode's end (``final_info``) they are its results. The class attribute ``episode_metrics`` names the two the
 evaluation reports. ``is_success`` follows PBS level 1: no jack-knife or rollover, RA <= 5.7 x SRT of the
 rearmost roll-coupled unit and HSTO <= 0.6 m (``hsto_limit_m``). PBS rather than the Swedish proposal
 (yaw-rate RA < 2.4, HSTO < 0.8 m) because RA is measured here as PBS does, on lateral acceleration, and its
@@ -178,7 +178,7 @@ class LaneChangeTask(ArticTask):
     env_id = "ArticLaneChange-v0"
     route_capacity = 1800
     requires_steerable_trailer_axles = True
-    final_metrics = ("rearward_amplification", "hsto_m")
+    episode_metrics = ("rearward_amplification", "hsto_m")
 
     def setup(self):
         c = self.cfg

@@ -66,6 +66,7 @@ class TrailerSteerTask(ArticTask):
     env_id = "ArticTrailerSteer-v0"
     route_capacity = 2000
     requires_steerable_trailer_axles = True
+    episode_metrics = ("route_progress",)
 
     def setup(self):
         bad = [r for r in self.cfg["routes"] if r not in ROUTE_KINDS]
