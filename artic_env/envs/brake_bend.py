@@ -126,7 +126,7 @@ import math
 import numpy as np
 
 from .. import dynamics as dyn
-from ..dynamics.params import A_TBMAX, G
+from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, FAILURES, ArticTask
 from .shells import ArticEnv, ArticVectorEnv
@@ -268,7 +268,7 @@ class BrakeBendTask(ArticTask):
         self.last_steer[idx] = 0.0  # no steering command yet in a new episode
         # brake capacity per axle: the vehicle data's (sized for the laden vehicle) times the episode's factors;
         # reset_envs has just copied the unscaled row in, so this does not accumulate
-        self.params.axle[idx, :, A_TBMAX] *= self.brake_factors(idx)
+        self.params.axle_field("tbmax")[idx, :] *= self.brake_factors(idx)
         self.abs_m[idx] = 1.0
         self.abs_axle[idx] = self.ep["abs"][idx][:, self.params.axle_unit] > 0.5
         self.driver.steer(self.state, self.geo["axle"][:, 0])  # locate the preview point for the first observation
@@ -299,7 +299,7 @@ class BrakeBendTask(ArticTask):
         slip = st.tyre[..., dyn.T_SLIP].min(axis=2)
         self.abs_m = np.where(self.abs_axle & braking[:, None],
                               np.clip(self.abs_m + c["abs_gain"] * (slip - c["abs_slip_target"]), 0.0, 1.0), 1.0)
-        demand = self.pedal[:, None] * p.axle[:, :, A_TBMAX] * self.abs_m * mod
+        demand = self.pedal[:, None] * p.axle_field("tbmax")[:, :] * self.abs_m * mod
         self.last_steer = np.array(delta, dtype=float)
         return dyn.Inputs(steer, np.where(braking, 0.0, drive), np.where(braking[:, None, None], demand[:, :, None], service))
 
