@@ -79,7 +79,7 @@ def evaluate(env_id: str, controller: str, episodes: int = 100, seed: int = 0, e
     import gymnasium as gym
 
     import artic_env  # noqa: F401
-    env = gym.make_vec(env_id, num_envs=episodes, **(env_kwargs or {}))
+    env = gym.make_vec(env_id, num_envs=episodes, autoreset_mode="same_step", **(env_kwargs or {}))
     task = env.task
     ctrl = make(controller, env)
     obs, _ = env.reset(seed=seed)

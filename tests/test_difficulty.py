@@ -10,7 +10,7 @@ N = 200
 
 
 def first_episode_outcomes(make_ctrl, seed=1000):
-    env = ArticBrakeBendVectorEnv(N)
+    env = ArticBrakeBendVectorEnv(N, autoreset_mode="same_step")
     obs, _ = env.reset(seed=seed)
     ctrl = make_ctrl(env)
     done = np.zeros(N, bool)

@@ -39,7 +39,7 @@ def test_registration_has_vector_entry_point_and_time_limit(env_id):
     venv = gym.make_vec(env_id, num_envs=3)
     assert isinstance(venv, gym.vector.VectorEnv) and venv.num_envs == 3
     assert type(venv).__name__.endswith("VectorEnv") and "Sync" not in type(venv).__name__
-    assert venv.metadata["autoreset_mode"] == gym.vector.AutoresetMode.SAME_STEP
+    assert venv.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP  # Gymnasium's default
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
