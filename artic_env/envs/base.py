@@ -9,11 +9,13 @@ steps the same code.
 Each environment module subclasses ArticTask and defines what is specific to it: how an episode is
 sampled (``sample_episode``), the route (``make_route``), the action (``apply_action``), the
 observation (``observe``) and the reward and termination (``evaluate``). Its tunable numbers live in
-``configs/envs/<ENV_ID>.yaml``; keyword arguments of ``gymnasium.make`` override them, and an unknown
+``configs/envs/<ENV_ID>.yaml``, each beside its domain; keyword arguments of ``gymnasium.make`` override
+them, each checked against its domain (ValueError naming it, its value and the domain), and an unknown
 keyword raises TypeError naming it.
 """
 from __future__ import annotations
 
+import ast
 import math
 from typing import Any
 
@@ -32,33 +34,159 @@ FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover")
 FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
 
 
+# -- arguments: defaults and their domains (configs/envs/<ENV_ID>.yaml) -------------------------------
+#
+# Each key of ``params`` is either a plain ``key: value`` (the default; only its type is checked) or a
+# mapping that keeps the default and its domain together:
+#
+#     dt:     {default: 0.05, range: [0.01, 0.1], unit: s, doc: time per step}
+#     mu:     {default: [0.2, 0.9], range: [0.05, 1.2], doc: road friction, sampled per episode}
+#     routes: {default: [roundabout, s-bend], choices: [roundabout, pbs-turn, s-bend, random]}
+#
+# ``range: [lo, hi]`` bounds every value the argument can take (closed interval): a number, or both ends
+# of a sampled range ``[low, high]`` (which also needs low <= high), so a range is checked over its whole
+# extent. ``choices`` lists the allowed strings (for a list of strings: each item, at least one).
+# ``unit`` and ``doc`` are documentation. Integers (int defaults) must be whole numbers. A top-level
+# ``constraints`` list relates arguments: ``- {check: "dt / substeps <= 0.01", doc: ...}`` (arithmetic,
+# comparisons, ``min``/``max``/``abs``/``sqrt``/``radians``/``pi`` and indexing ``mu[1]`` on the argument names), checked after every
+# argument is in its own domain. Defaults are checked against their domains when the file is loaded.
+
+DOMAIN_KEYS = frozenset({"default", "range", "choices", "unit", "doc"})
+
+
 def load_env_config(env_id: str) -> dict:
-    with open(ENV_CONFIG_DIR / f"{env_id}.yaml") as f:
-        return yaml.safe_load(f)
+    """The env's YAML with ``params`` split into ``params`` (defaults) and ``domains`` (the mapping of
+    each key that declares one: range / choices / unit / doc), and ``constraints`` (a list, maybe empty).
+    Every default is checked against its own domain and the constraints (ValueError naming the file)."""
+    path = ENV_CONFIG_DIR / f"{env_id}.yaml"
+    with open(path) as f:
+        data = yaml.safe_load(f)
+    params, domains = {}, {}
+    for key, entry in (data.get("params") or {}).items():
+        if isinstance(entry, dict):
+            extra = set(entry) - DOMAIN_KEYS
+            if "default" not in entry or extra:
+                raise ValueError(f"{path}: params.{key}: a mapping needs 'default' and may have "
+                                 f"{sorted(DOMAIN_KEYS - {'default'})}" + (f"; unknown {sorted(extra)}" if extra else ""))
+            params[key] = entry["default"]
+            domains[key] = {k: v for k, v in entry.items() if k != "default"}
+        else:
+            params[key] = entry
+    constraints = list(data.get("constraints") or [])
+    for c in constraints:
+        if not isinstance(c, dict) or not isinstance(c.get("check"), str):
+            raise ValueError(f"{path}: constraints: each entry is {{check: '<expression>', doc: ...}}, got {c!r}")
+    out = dict(data)
+    out["params"], out["domains"], out["constraints"] = params, domains, constraints
+    try:
+        for key, value in params.items():
+            _check_value(env_id, key, value, value, domains.get(key))
+        check_constraints(env_id, params, constraints)
+    except ValueError as e:
+        raise ValueError(f"{path}: the default breaks its own domain: {e}") from None
+    return out
 
 
-def _check_value(env_id: str, key: str, value: Any, default: Any) -> Any:
+def _num(x) -> bool:
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_))
+
+
+def describe_domain(default: Any, domain: dict | None) -> str:
+    """The allowed values of an argument in words (for error messages and docs)."""
+    unit = f" {domain['unit']}" if domain and domain.get("unit") else ""
+    if domain and "choices" in domain:
+        if isinstance(default, list):
+            return f"a non-empty list of {domain['choices']}"
+        return f"one of {domain['choices']}"
+    whole = isinstance(default, int) and not isinstance(default, bool)
+    kind = "a whole number" if whole else "a finite number"
+    if domain and "range" in domain:
+        lo, hi = domain["range"]
+        if isinstance(default, list):
+            return f"a range [low, high] with {lo} <= low <= high <= {hi}{unit}"
+        return f"{kind} in [{lo}, {hi}]{unit}"
+    if isinstance(default, bool):
+        return "true or false"
+    if isinstance(default, list) and len(default) == 2 and all(_num(x) for x in default):
+        return "a range [low, high] of finite numbers with low <= high"
+    if isinstance(default, str):
+        return "a string"
+    return kind if _num(default) else f"a value like {default!r}"
+
+
+def _check_value(env_id: str, key: str, value: Any, default: Any, domain: dict | None = None) -> Any:
+    """``value`` of argument ``key`` checked against the default's type and the declared domain (None:
+    the type only); returns it normalised (float, int, [low, high] of floats). ValueError naming the
+    argument, the value and the allowed domain."""
     where = f"{env_id}: argument {key!r}"
+
+    def bad():
+        return ValueError(f"{where} = {value!r} is not allowed: expected {describe_domain(default, domain)}")
+
     if isinstance(default, bool):
         if not isinstance(value, (bool, np.bool_)):
-            raise ValueError(f"{where}: expected true or false, got {value!r}")
+            raise bad()
         return bool(value)
-    if isinstance(default, (int, float)) and not isinstance(default, bool):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
-                or not math.isfinite(value):
-            raise ValueError(f"{where}: expected a finite number, got {value!r}")
-        return type(default)(value) if isinstance(default, int) else float(value)
-    if isinstance(default, list) and len(default) == 2 and all(isinstance(x, (int, float)) for x in default):
+    rng = domain.get("range") if domain else None
+    if _num(default):
+        if not _num(value) or not math.isfinite(value):
+            raise bad()
+        if isinstance(default, int):
+            if float(value) != int(value):
+                raise bad()
+            value = int(value)
+        else:
+            value = float(value)
+        if rng is not None and not (rng[0] <= value <= rng[1]):
+            raise bad()
+        return value
+    if isinstance(default, list) and len(default) == 2 and all(_num(x) for x in default):
         try:
             lo, hi = (float(x) for x in value)
         except (TypeError, ValueError):
-            raise ValueError(f"{where}: expected a range [low, high], got {value!r}") from None
-        if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
-            raise ValueError(f"{where}: expected a range [low, high] with low <= high, got {value!r}")
+            raise bad() from None
+        if isinstance(value, (str, bytes)) or not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+            raise bad()
+        if rng is not None and not (rng[0] <= lo and hi <= rng[1]):
+            raise bad()
         return [lo, hi]
-    if isinstance(default, str) and not isinstance(value, str):
-        raise ValueError(f"{where}: expected a string, got {value!r}")
+    choices = domain.get("choices") if domain else None
+    if isinstance(default, str):
+        if not isinstance(value, str) or (choices is not None and value not in choices):
+            raise bad()
+        return value
+    if isinstance(default, list) and choices is not None:
+        if isinstance(value, str) or not isinstance(value, (list, tuple)) or not value \
+                or any(not isinstance(v, str) or v not in choices for v in value):
+            raise bad()
+        return list(value)
     return value
+
+
+_EXPR_NODES = (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Compare, ast.BoolOp, ast.Name, ast.Load, ast.Constant,
+               ast.Subscript, ast.Call, ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow, ast.USub, ast.UAdd, ast.Lt,
+               ast.LtE, ast.Gt, ast.GtE, ast.Eq, ast.NotEq, ast.And, ast.Or, ast.Not)
+_EXPR_FUNCS = {"min": min, "max": max, "abs": abs, "sqrt": math.sqrt, "radians": math.radians, "pi": math.pi}
+
+
+def check_constraints(env_id: str, cfg: dict, constraints: list) -> None:
+    """Each ``{check: expr, doc: ...}`` of the YAML's ``constraints`` must hold for the arguments
+    ``cfg``; ValueError naming the expression, the arguments it reads with their values, and the doc."""
+    for c in constraints:
+        expr = c["check"]
+        tree = ast.parse(expr, mode="eval")
+        for node in ast.walk(tree):
+            if not isinstance(node, _EXPR_NODES) or (isinstance(node, ast.Call) and not (
+                    isinstance(node.func, ast.Name) and node.func.id in _EXPR_FUNCS)):
+                raise ValueError(f"{env_id}: constraint {expr!r}: {type(node).__name__} is not allowed")
+        names = sorted({n.id for n in ast.walk(tree) if isinstance(n, ast.Name)} - set(_EXPR_FUNCS))
+        missing = [n for n in names if n not in cfg]
+        if missing:
+            raise ValueError(f"{env_id}: constraint {expr!r} names unknown arguments {missing}")
+        if not eval(compile(tree, expr, "eval"), {"__builtins__": {}}, {**_EXPR_FUNCS, **cfg}):
+            vals = ", ".join(f"{n}={cfg[n]!r}" for n in names)
+            doc = f" ({c['doc']})" if c.get("doc") else ""
+            raise ValueError(f"{env_id}: arguments {vals} are not allowed together: {expr} must hold{doc}")
 
 
 class ArticTask:
@@ -70,12 +198,14 @@ class ArticTask:
 
     def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
                  **kwargs):
-        cfg = dict(load_env_config(self.env_id)["params"])
+        config = load_env_config(self.env_id)
+        cfg = dict(config["params"])
         for k, v in kwargs.items():
             if k not in cfg:
                 raise TypeError(f"{self.env_id}: unknown keyword argument {k!r}; known: vehicle, model, "
                                 f"render_mode, {', '.join(sorted(cfg))}")
-            cfg[k] = _check_value(self.env_id, k, v, cfg[k])
+            cfg[k] = _check_value(self.env_id, k, v, cfg[k], config["domains"].get(k))
+        check_constraints(self.env_id, cfg, config["constraints"])
         if model not in dyn.MODELS:
             raise ValueError(f"{self.env_id}: model {model!r} is not available (built: {', '.join(dyn.MODELS)})")
         if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
