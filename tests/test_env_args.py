@@ -80,6 +80,11 @@ def test_defaults_are_checked_against_their_own_domains(tmp_path, monkeypatch):
     (tmp_path / "Y-v0.yaml").write_text("params:\n  dt: {default: 0.05, ragne: [0.01, 0.1]}\n")
     with pytest.raises(ValueError, match=r"params.dt: .*unknown \['ragne'\]"):
         base.load_env_config("Y-v0")
+    (tmp_path / "W-v0.yaml").write_text("params:\n  dt: {range: [0.01, 0.1]}\n  weights: {a: 1}\n")
+    with pytest.raises(ValueError, match=r"params.dt: a mapping needs 'default'"):
+        base.load_env_config("W-v0")
+    (tmp_path / "V-v0.yaml").write_text("params:\n  weights: {a: 1}\n")  # a plain mapping value
+    assert base.load_env_config("V-v0")["params"] == {"weights": {"a": 1}}
     (tmp_path / "Z-v0.yaml").write_text("params:\n  dt: 0.05\nconstraints:\n  - {check: \"__import__('os')\"}\n")
     with pytest.raises(ValueError, match="Call is not allowed|not allowed"):
         base.load_env_config("Z-v0")
@@ -124,8 +129,8 @@ def test_max_episode_steps_reaches_the_task_and_the_time_limit(env_id):
 
 # -- the random search -------------------------------------------------------------------------------
 VEHICLES = sorted(p.stem for p in (CONFIG_DIR / "vehicles").glob("*.yaml"))
-FUZZ_CONFIGS = int(os.environ.get("ARTIC_FUZZ_CONFIGS", "10"))  # per env; more: ARTIC_FUZZ_CONFIGS=200
-FUZZ_STEPS = int(os.environ.get("ARTIC_FUZZ_STEPS", "60"))
+FUZZ_CONFIGS = int(os.environ.get("ARTIC_FUZZ_CONFIGS", "25"))  # per env; more: ARTIC_FUZZ_CONFIGS=200
+FUZZ_STEPS = int(os.environ.get("ARTIC_FUZZ_STEPS", "120"))
 FUZZ_ENVS = 6
 # defects the search found in modules being rewritten now: left out of the search, each reproduced by
 # a strict xfail below (which fails once fixed: then delete the entry)

@@ -63,8 +63,8 @@ def load_env_config(env_id: str) -> dict:
         data = yaml.safe_load(f)
     params, domains = {}, {}
     for key, entry in (data.get("params") or {}).items():
-        if isinstance(entry, dict):
-            extra = set(entry) - DOMAIN_KEYS
+        if isinstance(entry, dict) and ("default" in entry or set(entry) & DOMAIN_KEYS):
+            extra = set(entry) - DOMAIN_KEYS  # (a mapping without any of DOMAIN_KEYS is a plain value)
             if "default" not in entry or extra:
                 raise ValueError(f"{path}: params.{key}: a mapping needs 'default' and may have "
                                  f"{sorted(DOMAIN_KEYS - {'default'})}" + (f"; unknown {sorted(extra)}" if extra else ""))
