@@ -16,7 +16,6 @@ import numpy as np
 
 from artic_env.control.stability import EBS, PlainDriver
 from artic_env.dynamics import static_loads
-from artic_env.dynamics.params import A_R, A_TBMAX
 from artic_env.envs.brake_bend import ArticBrakeBendVectorEnv
 
 N = 200
@@ -26,11 +25,11 @@ SEED = 300000
 def first_episode_outcomes(make_ctrl, n=N, seed=SEED, **overrides):
     """success (n,), failure names (n,), final yaw departures (n, U), stop distances (n,, NaN unless
     stopped) and the capacity-limited ideal stopping distance of each episode."""
-    env = ArticBrakeBendVectorEnv(n, **overrides)
+    env = ArticBrakeBendVectorEnv(n, autoreset_mode="same_step", **overrides)
     obs, _ = env.reset(seed=seed)
     task = env.task
     # the shortest stop the brakes and the road allow (static loads, every wheel at min(brake, mu Fz))
-    cap = (task.params.axle[:, :, A_TBMAX] / task.params.axle[:, :, A_R])[:, :, None]
+    cap = (task.params.axle_field("tbmax") / task.params.axle_field("r"))[:, :, None]
     force = np.minimum(cap, task.ep["mu"][:, None, None] * static_loads(task.params)).sum(axis=(1, 2))
     ideal = task.ep["speed"] ** 2 / (2.0 * force / task.params.total_mass())
     ctrl = make_ctrl(env)
