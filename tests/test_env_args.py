@@ -29,20 +29,24 @@ BAD = [
     (SB, "lane_half_width_m", 0.0), (SB, "brake_ramp_s", 0.0), (SB, "split_mu_probability", -0.1),
     (SB, "split_mu_probability", 1.5), (SB, "imbalance", [-0.1, 0.2]), (SB, "brake_level", 0.0),
     (SB, "reward_failure", True), (SB, "speed_kmh", 80.0),
-    # the cases on the two envs whose YAMLs are being rewritten (domains added after the rewrite)
+    # the cases on ArticBrakeBend-v0 and ArticLaneChange-v0
     (BB, "dt", -0.05), (BB, "dt", 1.0), (BB, "radius_m", [0.0, 0.0]), (BB, "mu", [-0.9, -0.2]),
     (BB, "mu", [0.0, 0.9]), (BB, "lane_half_width_m", 0.0), (BB, "soft_articulation_deg", 0.0),
     (BB, "brake_ramp_s", 0.0), (BB, "approach_m", 0.0), (BB, "approach_m", 1e9), (BB, "substeps", 0),
-    (BB, "laden_probability", -0.5), (BB, "trailer_brake_failure_probability", -0.1), (BB, "max_episode_steps", 0),
-    (LC, "dt", -0.05), (LC, "lateral_accel", [0.0, 0.0]), (LC, "approach_m", 1e9), (LC, "mu", [0.0, 0.9]),
+    (BB, "load_probabilities", [-0.5, 0.5, 1.0]), (BB, "load_fractions", [0.0, 1.5]), (BB, "trailer_brake_failure_probability", -0.1), (BB, "max_episode_steps", 0),
+    (LC, "dt", -0.05), (LC, "path_peak_g", [0.0, 0.0]), (LC, "unladen_semitrailer_mass_kg", -1.0), (LC, "approach_m", 1e9), (LC, "mu", [0.0, 0.9]),
 ]
 
 
 def _case(env_id, key, value):
-    marks = []
-    if key not in load_env_config(env_id)["domains"]:
-        marks = [pytest.mark.xfail(strict=True, reason=f"no domain for {key!r} in configs/envs/{env_id}.yaml yet")]
-    return pytest.param(env_id, key, value, marks=marks, id=f"{env_id}-{key}={value!r}")
+    return pytest.param(env_id, key, value, id=f"{env_id}-{key}={value!r}")
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_every_argument_declares_its_domain(env_id):
+    cfg = load_env_config(env_id)
+    missing = sorted(set(cfg["params"]) - set(cfg["domains"]) - {"vehicle"})
+    assert not missing, f"configs/envs/{env_id}.yaml: no domain for {missing}"
 
 
 @pytest.mark.parametrize("env_id,key,value", [_case(*c) for c in BAD])
@@ -69,6 +73,13 @@ def test_constraints_between_arguments_are_checked():
     with pytest.raises(ValueError, match="longest route fits"):
         gym.make(TS, random_segments=3, random_radius_m=[12.0, 100.0], random_angle_deg=[20.0, 180.0])
     gym.make(TS, approach_m=100.0, exit_m=100.0, roundabout_radius_m=[20.0, 50.0], roundabout_sweep_deg=720.0)
+    with pytest.raises(ValueError, match="one probability per load fraction"):
+        gym.make(BB, load_fractions=[0.0, 1.0], load_probabilities=[0.2, 0.3, 0.5])
+    with pytest.raises(ValueError, match="one probability per load fraction"):
+        gym.make(BB, load_probabilities=[0.2, 0.2, 0.2])
+    gym.make(BB, load_fractions=[1.0], load_probabilities=[1.0])  # laden only: allowed
+    with pytest.raises(ValueError, match="normal, weak or failed"):
+        gym.make(BB, trailer_brake_weak_probability=0.6, trailer_brake_failure_probability=0.5)
 
 
 def test_defaults_are_checked_against_their_own_domains(tmp_path, monkeypatch):
@@ -132,11 +143,6 @@ VEHICLES = sorted(p.stem for p in (CONFIG_DIR / "vehicles").glob("*.yaml"))
 FUZZ_CONFIGS = int(os.environ.get("ARTIC_FUZZ_CONFIGS", "25"))  # per env; more: ARTIC_FUZZ_CONFIGS=200
 FUZZ_STEPS = int(os.environ.get("ARTIC_FUZZ_STEPS", "120"))
 FUZZ_ENVS = 6
-# defects the search found in modules being rewritten now: left out of the search, each reproduced by
-# a strict xfail below (which fails once fixed: then delete the entry)
-KNOWN_DEFECTS = {
-    (LC, "car-trailer"): "lane_change.py evaluate: np.mean(np.square(0.0), axis=-1) without steerable trailer axles",
-}
 
 
 def _pick(rng, lo, hi, whole):
@@ -166,6 +172,8 @@ def sample_arguments(env_id: str, rng) -> dict:
                 out[key] = ch[int(rng.integers(len(ch)))]
         elif "range" in dom:
             lo, hi = dom["range"]
+            if isinstance(default, list) and len(default) != 2:
+                continue  # a list of another length (e.g. load fractions with their probabilities): the default
             if isinstance(default, list):
                 a, b = _pick(rng, lo, hi, False), _pick(rng, lo, hi, False)
                 out[key] = [min(a, b), max(a, b)]
@@ -193,8 +201,6 @@ def run_random_search(env_id: str, configs: int, steps: int, seed: int) -> int:
         assert tries < 50 * configs, f"{env_id}: too many refused samples"
         kw = sample_arguments(env_id, rng)
         kw["vehicle"] = VEHICLES[int(rng.integers(len(VEHICLES)))]
-        if (env_id, kw["vehicle"]) in KNOWN_DEFECTS:
-            continue
         kw["model"] = "spatial" if rng.random() < 0.15 else "yaw-roll"
         try:
             env = gym.make_vec(env_id, num_envs=FUZZ_ENVS, **kw)
@@ -228,16 +234,6 @@ def test_random_arguments_inside_their_domains_never_give_nan_or_exceptions(env_
     resets = run_random_search(env_id, FUZZ_CONFIGS, FUZZ_STEPS, seed=ENV_IDS.index(env_id))
     if load_env_config(env_id)["domains"]:
         assert resets > 0  # short episodes were drawn: resets inside the episode loop were exercised
-
-
-@pytest.mark.parametrize("env_id,vehicle", [pytest.param(*k, marks=pytest.mark.xfail(strict=True, reason=v))
-                                            for k, v in KNOWN_DEFECTS.items()])
-def test_known_defects_found_by_the_search(env_id, vehicle):
-    env = gym.make_vec(env_id, num_envs=2, vehicle=vehicle)
-    env.reset(seed=0)
-    for _ in range(5):
-        obs, r, *_ = env.step(np.zeros(env.action_space.shape))
-        assert np.isfinite(obs).all() and np.isfinite(r).all()
 
 
 @pytest.mark.slow

@@ -47,10 +47,10 @@ FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the na
 #
 # ``range: [lo, hi]`` bounds every value the argument can take (closed interval): a number, or both ends
 # of a sampled range ``[low, high]`` (which also needs low <= high), so a range is checked over its whole
-# extent. ``choices`` lists the allowed strings (for a list of strings: each item, at least one).
+# extent. A list of numbers of another length (e.g. load fractions) has every item in ``range``. ``choices`` lists the allowed strings (for a list of strings: each item, at least one).
 # ``unit`` and ``doc`` are documentation. Integers (int defaults) must be whole numbers. A top-level
 # ``constraints`` list relates arguments: ``- {check: "dt / substeps <= 0.01", doc: ...}`` (arithmetic,
-# comparisons, ``min``/``max``/``abs``/``sqrt``/``radians``/``pi`` and indexing ``mu[1]`` on the argument names), checked after every
+# comparisons, ``min``/``max``/``abs``/``sqrt``/``radians``/``pi``/``len``/``sum`` and indexing ``mu[1]`` on the argument names), checked after every
 # argument is in its own domain. Defaults are checked against their domains when the file is loaded.
 
 DOMAIN_KEYS = frozenset({"default", "range", "choices", "unit", "doc"})
@@ -104,6 +104,8 @@ def describe_domain(default: Any, domain: dict | None) -> str:
     kind = "a whole number" if whole else "a finite number"
     if domain and "range" in domain:
         lo, hi = domain["range"]
+        if isinstance(default, list) and len(default) != 2:
+            return f"a non-empty list of numbers in [{lo}, {hi}]{unit}"
         if isinstance(default, list):
             return f"a range [low, high] with {lo} <= low <= high <= {hi}{unit}"
         return f"{kind} in [{lo}, {hi}]{unit}"
@@ -111,6 +113,8 @@ def describe_domain(default: Any, domain: dict | None) -> str:
         return "true or false"
     if isinstance(default, list) and len(default) == 2 and all(_num(x) for x in default):
         return "a range [low, high] of finite numbers with low <= high"
+    if isinstance(default, list) and default and all(_num(x) for x in default):
+        return "a non-empty list of finite numbers"
     if isinstance(default, str):
         return "a string"
     return kind if _num(default) else f"a value like {default!r}"
@@ -152,6 +156,14 @@ def _check_value(env_id: str, key: str, value: Any, default: Any, domain: dict |
         if rng is not None and not (rng[0] <= lo and hi <= rng[1]):
             raise bad()
         return [lo, hi]
+    if isinstance(default, list) and default and all(_num(x) for x in default):
+        # a list of numbers other than a [low, high] range (e.g. load fractions): every item in the range
+        if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)) or not value \
+                or not all(_num(x) and math.isfinite(x) for x in value):
+            raise bad()
+        if rng is not None and not all(rng[0] <= x <= rng[1] for x in value):
+            raise bad()
+        return [float(x) for x in value]
     choices = domain.get("choices") if domain else None
     if isinstance(default, str):
         if not isinstance(value, str) or (choices is not None and value not in choices):
@@ -168,7 +180,8 @@ def _check_value(env_id: str, key: str, value: Any, default: Any, domain: dict |
 _EXPR_NODES = (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Compare, ast.BoolOp, ast.Name, ast.Load, ast.Constant,
                ast.Subscript, ast.Call, ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow, ast.USub, ast.UAdd, ast.Lt,
                ast.LtE, ast.Gt, ast.GtE, ast.Eq, ast.NotEq, ast.And, ast.Or, ast.Not)
-_EXPR_FUNCS = {"min": min, "max": max, "abs": abs, "sqrt": math.sqrt, "radians": math.radians, "pi": math.pi}
+_EXPR_FUNCS = {"min": min, "max": max, "abs": abs, "sqrt": math.sqrt, "radians": math.radians, "pi": math.pi,
+               "len": len, "sum": sum}
 
 
 def check_constraints(env_id: str, cfg: dict, constraints: list) -> None:

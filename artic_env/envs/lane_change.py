@@ -22,7 +22,7 @@ The agent steers the steerable trailer and dolly axles to keep the rear units ca
 Default vehicle ``a-triple``; every combination with steerable trailer axles by keyword (``vehicle=...``).
 Randomised per episode: speed, direction, path peak, road friction (``mu``), the semitrailers' payload (laden
 with ``laden_probability``, else a ``part_load_fraction`` of it; vehicle files without ``unladen`` data get
-the ``unladen_semitrailer`` tare) and the cornering stiffness of the tractor's and the trailers' tyres
+the ``unladen_semitrailer_*`` tare) and the cornering stiffness of the tractor's and the trailers' tyres
 (``tractor_cornering_scale``, ``trailer_cornering_scale``: factors on the vehicle file's normalised cornering
 coefficients for wear, inflation and make). The trailers' cornering stiffness matters most: a lower one
 raises both rearward amplification and off-tracking.
@@ -198,7 +198,7 @@ class LaneChangeTask(ArticTask):
         self.last_steer_axle_ay = np.zeros(self.N)
         self.prev_ay = np.zeros((self.N, self.U))
         self._srt_cache: dict = {}
-        self._tare = c["unladen_semitrailer"]
+        self._tare = {"mass_kg": c["unladen_semitrailer_mass_kg"], "cg_height_m": c["unladen_semitrailer_cg_height_m"]}
 
     @property
     def action_size(self):
@@ -231,7 +231,7 @@ class LaneChangeTask(ArticTask):
 
     def _loaded_vehicle(self, load: float):
         """The vehicle with its semitrailers at ``load`` of their payload; units without ``unladen`` data in the
-        vehicle file get the YAML's ``unladen_semitrailer`` tare (semitrailers only)."""
+        vehicle file get the YAML's ``unladen_semitrailer_mass_kg`` and ``unladen_semitrailer_cg_height_m`` tare (semitrailers only)."""
         v = self.vehicle
         units = []
         for u in v.units:
