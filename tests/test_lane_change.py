@@ -95,7 +95,7 @@ def test_car_trailer_is_refused():
 
 def _episodes(controller, vehicle="a-triple", n=N, record=0):
     from artic_env.control.stability import make_controller
-    env = gym.make_vec("ArticLaneChange-v0", num_envs=n, vehicle=vehicle)
+    env = gym.make_vec("ArticLaneChange-v0", num_envs=n, vehicle=vehicle, autoreset_mode="same_step")
     task = env.task
     obs, _ = env.reset(seed=SEED)
     ctrl = make_controller(controller, env)

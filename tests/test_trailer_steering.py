@@ -113,7 +113,8 @@ def test_b_double_rear_trailer_cannot_track_within_its_a_trailer_limits():
 
 
 def episodes(vehicle, controller, n, seed, steps):
-    env = gym.make_vec("ArticTrailerSteer-v0", num_envs=n, vehicle=vehicle, max_episode_steps=steps)
+    env = gym.make_vec("ArticTrailerSteer-v0", num_envs=n, vehicle=vehicle, max_episode_steps=steps,
+                       autoreset_mode="same_step")
     ctrl = make_controller(controller, env)
     obs, _ = env.reset(seed=seed)
     done = np.zeros(n, bool)
