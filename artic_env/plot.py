@@ -31,7 +31,7 @@ def plot_run(cols: dict, path: str | os.PathLike, title: str = "", summary: dict
         if i > 0:
             a.plot(cols[f"unit{i}_rear_x"], cols[f"unit{i}_rear_y"], "--", lw=0.9, label=f"unit {i} rear end")
     if "hitch0_x" in cols:
-        a.plot(cols["hitch0_x"], cols["hitch0_y"], ":", color="k", lw=0.9, label="hitch 0 (fifth wheel)")
+        a.plot(cols["hitch0_x"], cols["hitch0_y"], ":", color="k", lw=0.9, label="hitch 0")
     for k in np.linspace(0, len(t) - 1, 6).astype(int):
         for i in units:
             xs = [cols[f"unit{i}_x"][k], cols[f"unit{i}_rear_x"][k]]
@@ -51,7 +51,12 @@ def plot_run(cols: dict, path: str | os.PathLike, title: str = "", summary: dict
         j += 1
     if summary and summary.get("jackknife_threshold_deg") and j:
         thr = summary["jackknife_threshold_deg"]
-        a.axhline(thr, color="r", ls=":", lw=0.8); a.axhline(-thr, color="r", ls=":", lw=0.8)
+        a.axhline(thr, color="r", ls=":", lw=0.8, label=f"jack-knife threshold +-{thr:g} deg")
+        a.axhline(-thr, color="r", ls=":", lw=0.8)
+    for k, lim in enumerate((summary or {}).get("articulation_limit_deg") or []):
+        if lim < 179.9:  # where the bodies meet (contact); a limit of 180 deg means they never do
+            a.axhline(lim, color=f"C{k}", ls="--", lw=0.8, label=f"hitch {k}: bodies meet at +-{lim:.1f} deg")
+            a.axhline(-lim, color=f"C{k}", ls="--", lw=0.8)
     a.set_xlabel("t [s]"); a.set_ylabel("articulation [deg]"); a.set_title("articulation"); a.legend(fontsize=7)
     for panel, comp, lab in ((ax[1, 0], "fy", "lateral tyre force per axle (L + R) [kN]"),
                              (ax[1, 1], "fz", "normal load per wheel side [kN]")):

@@ -211,6 +211,7 @@ def frame_columns(state: dyn.State, params, geo: dict, offtracking: np.ndarray) 
         cols[f"articulation{j}_deg"] = art[:, j]
         cols[f"hitch{j}_fx"] = state.hitch[:, j, 0]
         cols[f"hitch{j}_fy"] = state.hitch[:, j, 1]
+        cols[f"contact{j}_Nm"] = state.contact[:, j]
         if isinstance(state, dyn.SpatialState):
             cols[f"hitch{j}_fz"] = state.hitch3[:, j, 2]
     if isinstance(state, dyn.SpatialState) and C:
@@ -431,6 +432,8 @@ def summarise(sc: Scenario, params, cols: dict, events, brake_t0, brake_s0, erro
         "jackknife": any(e == "jackknife" for e, _ in events),
         "jackknife_time_s": next((t for e, t in events if e == "jackknife"), None),
         "jackknife_threshold_deg": thr,
+        "articulation_limit_deg": [float(np.degrees(x)) for x in params.coupling_field("limit")[0]],
+        "max_abs_contact_Nm": [float(np.max(np.abs(cols[f"contact{j}_Nm"]))) for j in range(C)],
         "rollover": any(e == "rollover" for e, _ in events),
         "max_offtracking_m": off,
         "final_offtracking_m": final_off,

@@ -113,6 +113,9 @@ class Coupling:
     rear_x_m: float  # on the trailing unit, from its CG
     height_m: float
     roll_stiffness_Nm_per_rad: float = 0.0
+    # where the two bodies meet: |articulation| at which the contact moment starts (0 < limit <= 180 deg);
+    # default: derived from the units' body outlines and the coupling positions (artic_env.dynamics.contact)
+    articulation_limit_deg: float | None = None
 
     @property
     def carries_load(self) -> bool:
@@ -363,6 +366,8 @@ def _parse_coupling(d: Mapping, path: str, where: str) -> Coupling:
         rear_x_m=_num(d, "rear_x_m", path, where, lo=-30.0, hi=30.0),
         height_m=_num(d, "height_m", path, where, lo=0.0, hi=3.0),
         roll_stiffness_Nm_per_rad=_num(d, "roll_stiffness_Nm_per_rad", path, where, lo=0.0, hi=1e10, default=0.0),
+        articulation_limit_deg=_num(d, "articulation_limit_deg", path, where, lo=0.0, lo_open=True, hi=180.0,
+                                    default=None),
     )
 
 

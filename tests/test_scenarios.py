@@ -73,7 +73,10 @@ def test_braking_on_a_bend_tractor_only_jackknifes_all_axles_do_not():
     assert all_axles.summary["max_abs_articulation_deg"][0] < 20
     assert all_axles.summary["stop_distance_m"] is not None
     assert tractor.summary["jackknife"]
-    assert tractor.summary["max_abs_articulation_deg"][0] > 90  # the seed: the trailer pushes the tractor to 90 deg
+    # the seed: the trailer pushes the tractor to 90 deg, where the bodies meet (here at 85.1 deg)
+    lim = tractor.summary["articulation_limit_deg"][0]
+    assert 80 < lim < 90 and lim - 1 < tractor.summary["max_abs_articulation_deg"][0] < lim + 3
+    assert abs(abs(tractor.columns["articulation0_deg"][-1]) - lim) < 2
     # it ran its full duration through the jack-knife and stayed finite
     assert tractor.columns["t"][-1] == pytest.approx(tractor.scenario.params["duration_s"])
     assert all(np.isfinite(v).all() for v in tractor.columns.values())

@@ -238,7 +238,8 @@ def test_seed_000_braking_on_a_bend_spatial():
     tractor = run(load_scenario("brake-bend", {"model": "spatial", "brake_on": "tractor"}))
     assert all_axles.ok and tractor.ok
     assert not all_axles.summary["jackknife"] and all_axles.summary["max_abs_articulation_deg"][0] < 10
-    assert tractor.summary["jackknife"] and tractor.summary["max_abs_articulation_deg"][0] > 90
+    lim = tractor.summary["articulation_limit_deg"][0]  # where car and trailer meet (the seed: about 90 deg)
+    assert tractor.summary["jackknife"] and lim - 1 < tractor.summary["max_abs_articulation_deg"][0] < lim + 3
     assert {"unit0_z", "unit1_pitch", "hitch0_fz"} <= set(all_axles.columns)
 
 

@@ -59,6 +59,7 @@ class State:
     tyre: np.ndarray  # (N, A, 2, NT) last substep: Fx, Fy (wheel frame), slip, alpha, quasi-static Fz, Fz used
     hitch: np.ndarray  # (N, C, 2) coupling force on the trailing unit, its frame, N
     acc: np.ndarray  # (N, U, 2) CG acceleration (a_x, a_y) in the body frame, m/s^2
+    contact: np.ndarray  # (N, C) contact yaw moment on the leading unit of each coupling (last substep), N m
 
     def copy(self) -> "State":
         return type(self)(*(getattr(self, f.name).copy() for f in fields(self)))
@@ -136,7 +137,8 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
         t=np.zeros(N), pos=np.stack([np.broadcast_to(x, (N,)), np.broadcast_to(y, (N,))], axis=1).astype(float),
         yaw=np.repeat(yaw0[:, None], U, axis=1), roll=np.zeros((N, U)), vel=np.zeros((N, U, 4)),
         omega=np.zeros((N, A, 2)), steer=np.zeros((N, A)), fz=static_loads(params),
-        tyre=np.zeros((N, A, 2, NT)), hitch=np.zeros((N, max(C, 0), 2)), acc=np.zeros((N, U, 2)))
+        tyre=np.zeros((N, A, 2, NT)), hitch=np.zeros((N, max(C, 0), 2)), acc=np.zeros((N, U, 2)),
+        contact=np.zeros((N, max(C, 0))))
     st.vel[:, :, 0] = speed[:, None]
     st.omega[:] = (speed[:, None] / params.axle_field("r"))[:, :, None]
     st.tyre[..., T_FZQS] = st.fz
@@ -184,7 +186,8 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
     if params.model == "spatial":
         if not isinstance(s, SpatialState):
             raise TypeError("the spatial model steps a SpatialState: make it with initial_state(params)")
-        spatial.step_kernel(s.xyz, s.euler, s.w6, s.omega, s.steer, s.fz, s.tyre, s.hitch3, s.drift, s.acc, s.t,
+        spatial.step_kernel(s.xyz, s.euler, s.w6, s.omega, s.steer, s.fz, s.tyre, s.hitch3, s.drift, s.acc, s.contact,
+                            s.t,
                             np.ascontiguousarray(inputs.steer, dtype=float),
                             np.ascontiguousarray(inputs.drive, dtype=float),
                             np.ascontiguousarray(inputs.brake, dtype=float),
@@ -197,7 +200,7 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
         return s
     if isinstance(s, SpatialState):
         raise TypeError("a SpatialState needs parameters built with model='spatial'")
-    yawroll.step_kernel(s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.t,
+    yawroll.step_kernel(s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.contact, s.t,
                         np.ascontiguousarray(inputs.steer, dtype=float), np.ascontiguousarray(inputs.drive, dtype=float),
                         np.ascontiguousarray(inputs.brake, dtype=float),
                         params.unit, params.axle, params.coup, params.mu, params.misc, params.uminv, params.usup,

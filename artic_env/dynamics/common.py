@@ -73,6 +73,26 @@ def mtv(R, x0, x1, x2):
             R[0, 2] * x0 + R[1, 2] * x1 + R[2, 2] * x2)
 
 
+@njit(cache=True, error_model="numpy")
+def contact_moment(gamma, gamma_rate, limit, k, c, ic, h):
+    """Yaw moment on the leading unit of a coupling from the contact between the two bodies (the trailing
+    unit gets its opposite): beyond the articulation limit, -sign(Gamma) max(0, k delta + c delta') with
+    delta = |Gamma| - limit; k and c bounded by ic / h^2 and ic / h at the substep h (h = 0: no bound).
+    ``gamma`` is the articulation (wrapped here), ``gamma_rate`` its rate. See :mod:`.contact`."""
+    g = wrap_angle_jit(gamma)
+    ag = abs(g)
+    if ag <= limit:
+        return 0.0
+    sg = 1.0 if g > 0.0 else -1.0
+    if h > 0.0:
+        k = min(k, ic / (h * h))
+        c = min(c, ic / h)
+    m = k * (ag - limit) + c * sg * gamma_rate
+    if m <= 0.0:  # the bodies separate faster than the spring pushes: no pull
+        return 0.0
+    return -sg * m
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def brake_torque(command, capacity):
     """The brake torque a wheel gets for a command: clipped to 0 .. its capacity."""

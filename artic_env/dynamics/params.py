@@ -153,6 +153,13 @@ COUPLING_ROW = RowLayout("coupling", "C_", "NC", (
     # the spatial model's joint carries vertical force (a fifth wheel or ball; a drawbar only when the trailing
     # unit has a single axle position and needs it for pitch)
     Field("svert", "1", "derived: carries_load or one axle position on the trailing unit"),
+    # contact between the two units (artic_env.dynamics.contact)
+    Field("limit", "rad", "derived: radians(articulation_limit_deg), else where the body outlines meet",
+          "|articulation| at which the contact moment starts"),
+    Field("kcontact", "N m/rad", "derived: I_c (2 pi CONTACT_HZ)^2", "contact stiffness"),
+    Field("ccontact", "N m s/rad", "derived: 2 CONTACT_DAMPING_RATIO I_c 2 pi CONTACT_HZ", "contact damping"),
+    Field("icontact", "kg m^2", "derived: inertia I_c of the articulation under the contact couple, at the limit",
+          "bounds k <= I_c / h^2 and c <= I_c / h at the substep h (stability)"),
 ))
 
 MISC_ROW = RowLayout("misc", "M_", "NM", (  # per environment
@@ -338,9 +345,16 @@ def _axle_rows(v: Vehicle) -> np.ndarray:
 
 
 def _coupling_rows(v: Vehicle) -> np.ndarray:
-    rows = [COUPLING_ROW.pack({"coupling": c}, vert=1.0 if c.carries_load else 0.0,
-                              svert=1.0 if (c.carries_load or len({a.x_m for a in v.units[j + 1].axles}) < 2) else 0.0)
-            for j, c in enumerate(v.couplings)]
+    from . import contact
+    limits = contact.articulation_limits(v)
+    rows = []
+    for j, c in enumerate(v.couplings):
+        ic = contact.contact_inertia(v, j, limits[j])
+        k, b = contact.contact_stiffness_damping(v, j, inertia=ic)
+        rows.append(COUPLING_ROW.pack(
+            {"coupling": c}, vert=1.0 if c.carries_load else 0.0,
+            svert=1.0 if (c.carries_load or len({a.x_m for a in v.units[j + 1].axles}) < 2) else 0.0,
+            limit=limits[j], kcontact=k, ccontact=b, icontact=ic))
     return np.array(rows, dtype=float).reshape(-1, NC)
 
 

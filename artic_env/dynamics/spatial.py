@@ -61,7 +61,9 @@ diagonal) and the 3C x 3C system for the joint forces is solved each substep: on
 chain. A fifth wheel also couples roll: the moment K_c Delta about the leading unit's x axis, Delta the
 tilt of the trailing unit's vertical axis about that axis, atan2(-z_t . y_l, z_t . z_l) (at zero
 articulation the roll difference; at 90 degrees the trailer's roll is the fifth wheel's free pitch). A
-ball does not couple roll. A drawbar is pinned to its dolly for pitch, so it carries no vertical force
+ball does not couple roll. Where the bodies meet (beyond the coupling's articulation limit) a couple about the
+world vertical acts on the two units as in the yaw-roll core (:mod:`.contact`), from the Euler yaw angles
+and rates. A drawbar is pinned to its dolly for pitch, so it carries no vertical force
 (lambda_z = 0; the dolly stands on its own axles, whose spring preloads balance its pitch over each
 axle), unless the trailing unit has a single axle position and needs it for pitch.
 
@@ -83,10 +85,11 @@ import math
 import numpy as np
 from numba import njit
 
-from .common import (T_FX, T_FY, brake_torque, clip_drive, cross as _cross, drive_torque, mtv as _mtv,
+from .common import (T_FX, T_FY, brake_torque, clip_drive, contact_moment, cross as _cross, drive_torque, mtv as _mtv,
                      mv as _mv, road_gravity, solve_inplace, steer_step, store_tyre, wheel_spin_rate,
                      wheel_steer_cs, wheel_tyre_forces, wheel_update)
-from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_TBMAX, A_X, C_KROLL, C_SVERT, C_XF, C_XR,
+from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_TBMAX, A_X, C_CCONTACT, C_ICONTACT,
+                     C_KCONTACT, C_KROLL, C_LIMIT, C_SVERT, C_XF, C_XR,
                      C_Z, M_MAXDRIVE, M_MAXPOWER, M_VLOW, SU_H, SU_IXX, SU_IXZ, SU_IYY, SU_IZZ, SW_B, SW_F0, SW_K,
                      SW_ZS, U_M)
 
@@ -191,7 +194,7 @@ def _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, cw, snw, fxp, fyp, kin,
 
 
 @njit(cache=True, error_model="numpy")
-def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, misc, axle_unit, U, A, C,
+def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, misc, axle_unit, U, A, C, mc,
                    f, a0, e, S, b, acc, lam):
     """Body accelerations (v', omega') in body frames and the joint forces lambda (world frame)."""
     gxh, gyh, gzh = road_gravity(misc)
@@ -255,6 +258,13 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
             f[j + 1, 3] -= tq * t0
             f[j + 1, 4] -= tq * t1
             f[j + 1, 5] -= tq * t2
+    # contact between the bodies: a couple about the world vertical, mc[j] on the leading unit, -mc[j] on the
+    # trailing one (body-frame components R^T e_z = third row of R)
+    for j in range(C):
+        if mc[j] != 0.0:
+            for q_ in range(3):
+                f[j, 3 + q_] += mc[j] * Rm[j, 2, q_]
+                f[j + 1, 3 + q_] -= mc[j] * Rm[j + 1, 2, q_]
     for i in range(U):
         m = un[i, U_M]
         Ii = siinv[i]
@@ -340,6 +350,17 @@ def _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv
 
 
 @njit(cache=True, error_model="numpy")
+def _contact_moments(euler, w6, cp, C, h, mc):
+    """Contact yaw moment on the leading unit of every coupling (:func:`artic_env.dynamics.common.contact_moment`,
+    from the Euler yaw angles and rates)."""
+    for j in range(C):
+        _, _, rl = _euler_rates(euler[j, 0], euler[j, 1], w6[j, 3], w6[j, 4], w6[j, 5])
+        _, _, rt = _euler_rates(euler[j + 1, 0], euler[j + 1, 1], w6[j + 1, 3], w6[j + 1, 4], w6[j + 1, 5])
+        mc[j] = contact_moment(euler[j, 2] - euler[j + 1, 2], rl - rt, cp[j, C_LIMIT], cp[j, C_KCONTACT],
+                               cp[j, C_CCONTACT], cp[j, C_ICONTACT], h)
+
+
+@njit(cache=True, error_model="numpy")
 def _workspace(U, C):
     """Scratch arrays of :func:`_accelerations`: f, a0, acc (U, 6), e (U, C, 3, 6), S, b, lambda."""
     return (np.zeros((U, 6)), np.zeros((U, 6)), np.zeros((U, 6)), np.zeros((U, max(C, 1), 3, 6)),
@@ -378,7 +399,7 @@ def _project(xyz, w6, Rm, cp, sunit, C):
 
 
 @njit(cache=True, error_model="numpy")
-def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t, steer_cmd, drive, brake,
+def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, contact, t, steer_cmd, drive, brake,
                 unit, axle, coup, mu, misc, sunit, siinv, swheel, axle_unit, model, dt, nsub):
     """Advance every environment by ``dt`` in ``nsub`` substeps, in place.
 
@@ -399,6 +420,7 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
     fzq = np.zeros((A, 2))
     fzc = np.zeros((A, 2))
     f, a0, acc, e, S, b, lam = _workspace(U, C)
+    mc = np.zeros(max(C, 1))
     for n in range(N):
         un = unit[n]
         ax = axle[n]
@@ -431,8 +453,9 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
                     omega[n, a, s] = om_new
                     fx[a, s] = fxn
                     fy[a, s] = fyn
+            _contact_moments(euler[n], w6[n], cp, C, h, mc)
             _accelerations(xyz[n], euler[n], w6[n], Rm, kin, fx, fy, fzc, un, ax, cp, sunit[n], siinv[n], ms,
-                           axle_unit, U, A, C, f, a0, e, S, b, acc, lam)
+                           axle_unit, U, A, C, mc, f, a0, e, S, b, acc, lam)
             for i in range(U):
                 for k in range(6):
                     w6[n, i, k] += h * acc[i, k]
@@ -457,6 +480,7 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, t
         for k in range(C):
             for d in range(3):
                 hitch3[n, k, d] = lam[k, d]
+            contact[n, k] = mc[k]
         for i in range(U):
             c0, c1, c2 = _cross(w6[n, i, 3], w6[n, i, 4], w6[n, i, 5], w6[n, i, 0], w6[n, i, 1], w6[n, i, 2])
             gx, gy, gz = _mv(Rm[i], acc[i, 0] + c0, acc[i, 1] + c1, acc[i, 2] + c2)
@@ -531,7 +555,9 @@ def rhs_single(x, steer_axle, drive, brake, un, ax, cp, mu, ms, sunit, siinv, sw
         _wheel_kinematics(xyz, w6, Rm, ax, sw, axle_unit, A, cw, swh, fx, fy, kin, fzq, fz)
         wheel_tyre_forces(model, kin[:, :, 4], kin[:, :, 5], omega, fz, mu, ax, A, vlow, fx, fy)
     f, a0, acc, e, S, b, lam = _workspace(U, C)
-    _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, ms, axle_unit, U, A, C,
+    mc = np.zeros(max(C, 1))
+    _contact_moments(euler, w6, cp, C, 0.0, mc)
+    _accelerations(xyz, euler, w6, Rm, kin, fx, fy, fz, un, ax, cp, sunit, siinv, ms, axle_unit, U, A, C, mc,
                    f, a0, e, S, b, acc, lam)
     for i in range(U):
         vx, vy, vz = _mv(Rm[i], w6[i, 0], w6[i, 1], w6[i, 2])

@@ -31,6 +31,10 @@ which is eqs (15)-(16); the force lambda_j on unit j+1 acts as -R(Gamma)^T lambd
 linear system, solved each evaluation by eliminating the unit accelerations (block-diagonal mass
 matrices) and solving the 2C x 2C system for the coupling forces: one formulation for every chain.
 
+Contact between the units: beyond its articulation limit coupling j adds the yaw couple M_j of
+:func:`artic_env.dynamics.common.contact_moment` to the yaw equation of unit j and -M_j to unit j + 1
+(:mod:`artic_env.dynamics.contact`: where the limit comes from, stiffness and damping).
+
 Wheels, tyres and loads
 -----------------------
 Shared with the spatial model (:mod:`.common`): wheel spin I_w omega' = T_drive - T_brake sign(omega) - R F_x, the drive torque shared equally by the
@@ -61,9 +65,10 @@ import numpy as np
 from numba import njit
 
 from .common import (NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, brake_torque, clip_drive,  # noqa: F401
-                     drive_torque, first_non_finite, gravity, solve_inplace, steer_step, store_tyre,
+                     contact_moment, drive_torque, first_non_finite, gravity, solve_inplace, steer_step, store_tyre,
                      wheel_spin_rate, wheel_steer, wheel_steer_cs, wheel_tyre_forces, wheel_update)
-from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_TBMAX, A_X, A_XS, C_KROLL, C_VERT,
+from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_TBMAX, A_X, A_XS, C_CCONTACT,
+                     C_ICONTACT, C_KCONTACT, C_KROLL, C_LIMIT, C_VERT,
                      C_XF, C_XR, C_Z, M_MAXDRIVE, M_MAXPOWER, M_TAUFZ, M_VLOW, SUP_I00, SUP_I01, SUP_I11,
                      SUP_ONE, U_CROLL, U_H, U_HRC, U_HS, U_KROLL, U_M, U_MS)
 
@@ -141,7 +146,7 @@ def _coupling_modes(un, cp, uminv, C, emode, tmp4, tmp4b):
 
 
 @njit(cache=True, error_model="numpy")
-def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
+def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode, mc,
                    acc, lam, fxu_unit, fyu_axle, a0, e, S, b):
     """Unit accelerations (u', v', r', phi'') and coupling forces for given tyre forces.
 
@@ -173,6 +178,10 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
                 fya += fyu
             fyu_axle[a] = fya
         fxu_unit[i] = f0
+        if i < C and mc[i] != 0.0:  # contact with the unit behind (a yaw couple, :func:`_contact_moments`)
+            f2 += mc[i]
+        if i > 0 and mc[i - 1] != 0.0:  # and with the unit in front
+            f2 -= mc[i - 1]
         m = un[i, U_M]
         msh = un[i, U_MS] * un[i, U_HS]
         u = vel[i, 0]
@@ -253,6 +262,14 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
 
 
 @njit(cache=True, error_model="numpy")
+def _contact_moments(yaw, vel, cp, C, h, mc):
+    """Contact yaw moment on the leading unit of every coupling (its trailing unit gets the opposite)."""
+    for j in range(C):
+        mc[j] = contact_moment(yaw[j] - yaw[j + 1], vel[j, 2] - vel[j + 1, 2], cp[j, C_LIMIT], cp[j, C_KCONTACT],
+                               cp[j, C_CCONTACT], cp[j, C_ICONTACT], h)
+
+
+@njit(cache=True, error_model="numpy")
 def _project(vel, cG, sG, cp, C):
     """Trailing units' (u, v) from the coupling velocity constraints, front to back (cos and sin of
     the articulation angles in cG, sG)."""
@@ -310,7 +327,7 @@ def _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U
 
 
 @njit(cache=True, error_model="numpy")
-def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
+def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, contact, t,
                 steer_cmd, drive, brake,
                 unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub):
     """Advance every environment by ``dt`` in ``nsub`` substeps, in place."""
@@ -342,6 +359,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
     cG = np.ones(max(C, 1))
     sG = np.zeros(max(C, 1))
     emode = np.zeros((max(C, 1), 2, 3, 4))
+    mc = np.zeros(max(C, 1))
     for n in range(N):
         un = unit[n]
         ax = axle[n]
@@ -371,8 +389,9 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
                     omega[n, a, s], fx[a, s], fy[a, s] = wheel_update(
                         om, tdw, tb, uw[a, s], vw[a, s], R, Iw, h, fz[n, a, s], mu[n, a, s], ax[a, A_CS],
                         ax[a, A_CA], vlow, model)
+            _contact_moments(yaw[n], vel[n], cp, C, h, mc)
             _accelerations(vel[n], roll[n], fx, fy, cw, sw, un, ax, cp, uminv[n], axle_unit, U, A, C, grav, cG, sG,
-                           emode, acc, lam, fxu_unit, fyu_axle, a0, e, S, b)
+                           emode, mc, acc, lam, fxu_unit, fyu_axle, a0, e, S, b)
             for i in range(U):
                 for q in range(4):
                     vel[n, i, q] += h * acc[i, q]
@@ -399,6 +418,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, t,
         for k in range(C):
             hitch[n, k, 0] = lam[k, 0]
             hitch[n, k, 1] = lam[k, 1]
+            contact[n, k] = mc[k]
         for i in range(U):
             accout[n, i, 0] = acc[i, 0] - vel[n, i, 1] * vel[n, i, 2]
             accout[n, i, 1] = acc[i, 1] + vel[n, i, 0] * vel[n, i, 2]
@@ -452,7 +472,9 @@ def rhs_single(x, steer_w_axle, drive, brake, un, ax, cp, mu, ms, uminv, usup, a
     e = np.zeros((U, max(C, 1), 2, 4))
     S = np.zeros((max(2 * C, 1), max(2 * C, 1)))
     b = np.zeros(max(2 * C, 1))
-    _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode,
+    mc = np.zeros(max(C, 1))
+    _contact_moments(yaw, vel, cp, C, 0.0, mc)
+    _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A, C, grav, cG, sG, emode, mc,
                    acc, lam, fxu_unit, fyu_axle, a0, e, S, b)
     qs = np.zeros((A, 2))
     _fz_loads(roll, lam, fxu_unit, fyu_axle, un, ax, cp, usup, axle_unit, fcv, U, A, C, grav[2], cG, sG, qs,
