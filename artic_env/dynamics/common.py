@@ -73,13 +73,20 @@ def mtv(R, x0, x1, x2):
             R[0, 2] * x0 + R[1, 2] * x1 + R[2, 2] * x2)
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def in_contact(gamma, limit):
+    """True when the articulation ``gamma`` (any multiple of 2 pi off) is beyond ``limit``."""
+    g = gamma if -math.pi <= gamma < math.pi else wrap_angle_jit(gamma)
+    return abs(g) > limit
+
+
 @njit(cache=True, error_model="numpy")
 def contact_moment(gamma, gamma_rate, limit, k, c, ic, h):
     """Yaw moment on the leading unit of a coupling from the contact between the two bodies (the trailing
     unit gets its opposite): beyond the articulation limit, -sign(Gamma) max(0, k delta + c delta') with
     delta = |Gamma| - limit; k and c bounded by ic / h^2 and ic / h at the substep h (h = 0: no bound).
     ``gamma`` is the articulation (wrapped here), ``gamma_rate`` its rate. See :mod:`.contact`."""
-    g = wrap_angle_jit(gamma)
+    g = gamma if -math.pi <= gamma < math.pi else wrap_angle_jit(gamma)
     ag = abs(g)
     if ag <= limit:
         return 0.0

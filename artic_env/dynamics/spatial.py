@@ -85,7 +85,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .common import (T_FX, T_FY, brake_torque, clip_drive, contact_moment, cross as _cross, drive_torque, mtv as _mtv,
+from .common import (T_FX, T_FY, brake_torque, clip_drive, contact_moment, cross as _cross, in_contact, drive_torque, mtv as _mtv,
                      mv as _mv, road_gravity, solve_inplace, steer_step, store_tyre, wheel_spin_rate,
                      wheel_steer_cs, wheel_tyre_forces, wheel_update)
 from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_R, A_TBMAX, A_X, C_CCONTACT, C_ICONTACT,
@@ -354,6 +354,9 @@ def _contact_moments(euler, w6, cp, C, h, mc):
     """Contact yaw moment on the leading unit of every coupling (:func:`artic_env.dynamics.common.contact_moment`,
     from the Euler yaw angles and rates)."""
     for j in range(C):
+        if not in_contact(euler[j, 2] - euler[j + 1, 2], cp[j, C_LIMIT]):  # the common case: apart
+            mc[j] = 0.0
+            continue
         _, _, rl = _euler_rates(euler[j, 0], euler[j, 1], w6[j, 3], w6[j, 4], w6[j, 5])
         _, _, rt = _euler_rates(euler[j + 1, 0], euler[j + 1, 1], w6[j + 1, 3], w6[j + 1, 4], w6[j + 1, 5])
         mc[j] = contact_moment(euler[j, 2] - euler[j + 1, 2], rl - rt, cp[j, C_LIMIT], cp[j, C_KCONTACT],

@@ -65,7 +65,7 @@ import numpy as np
 from numba import njit
 
 from .common import (NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, brake_torque, clip_drive,  # noqa: F401
-                     contact_moment, drive_torque, first_non_finite, gravity, solve_inplace, steer_step, store_tyre,
+                     contact_moment, drive_torque, in_contact, first_non_finite, gravity, solve_inplace, steer_step, store_tyre,
                      wheel_spin_rate, wheel_steer, wheel_steer_cs, wheel_tyre_forces, wheel_update)
 from .params import (A_CA, A_CS, A_DRIVE, A_HRC, A_HT, A_IW, A_KROLL, A_R, A_TBMAX, A_X, A_XS, C_CCONTACT,
                      C_ICONTACT, C_KCONTACT, C_KROLL, C_LIMIT, C_VERT,
@@ -265,6 +265,9 @@ def _accelerations(vel, roll, fx, fy, cw, sw, un, ax, cp, uminv, axle_unit, U, A
 def _contact_moments(yaw, vel, cp, C, h, mc):
     """Contact yaw moment on the leading unit of every coupling (its trailing unit gets the opposite)."""
     for j in range(C):
+        if not in_contact(yaw[j] - yaw[j + 1], cp[j, C_LIMIT]):  # the common case: apart
+            mc[j] = 0.0
+            continue
         mc[j] = contact_moment(yaw[j] - yaw[j + 1], vel[j, 2] - vel[j + 1, 2], cp[j, C_LIMIT], cp[j, C_KCONTACT],
                                cp[j, C_CCONTACT], cp[j, C_ICONTACT], h)
 
