@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .dynamics.contact import articulation_limits
 from .vehicles import Vehicle, axle_groups
 
 G = 9.81
@@ -57,9 +58,10 @@ def describe_vehicle(v: Vehicle) -> dict:
                       "braked": a.brake_torque_max_Nm > 0})
     # vertical load through coupling j: the weight of units j+1.. minus what their axles carry
     coup = []
+    limits = articulation_limits(v)  # the vehicle file's articulation_limit_deg, else where the outlines meet
     for j, c in enumerate(v.couplings):
         behind = sum(u.mass_kg for u in v.units[j + 1:]) - sum(per_unit_axle_load[j + 1:])
-        lim = getattr(c, "articulation_limit_deg", None)
+        lim = math.degrees(limits[j])
         coup.append({"kind": c.kind, "leading": v.units[j].name, "trailing": v.units[j + 1].name,
                      "front_x_m": c.front_x_m, "rear_x_m": c.rear_x_m, "height_m": c.height_m,
                      "from_front_m": round(front - (X[j] + c.front_x_m), 4), "static_load_kg": max(behind, 0.0),

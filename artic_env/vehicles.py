@@ -17,7 +17,7 @@ import copy
 import dataclasses
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -113,6 +113,9 @@ class Coupling:
     rear_x_m: float  # on the trailing unit, from its CG
     height_m: float
     roll_stiffness_Nm_per_rad: float = 0.0
+    # where the two bodies meet: |articulation| at which the contact moment starts (0 < limit <= 180 deg);
+    # default: derived from the units' body outlines and the coupling positions (artic_env.dynamics.contact)
+    articulation_limit_deg: float | None = None
 
     @property
     def carries_load(self) -> bool:
@@ -336,6 +339,10 @@ SCHEMA: dict[str, tuple[FieldSpec, ...]] = {
         _F("height_m", "number", "m", "height of the joint above the ground", lo=0.0, hi=3.0),
         _F("roll_stiffness_Nm_per_rad", "number", "N m/rad", "roll stiffness of a fifth wheel (> 0); 0 for a ball "
                                                              "or drawbar", default=0.0, lo=0.0, hi=1e10),
+        _F("articulation_limit_deg", "number", "deg", "|articulation| where the two bodies meet and the contact "
+                                                      "moment starts; default (null): derived from the units' body "
+                                                      "outlines and the coupling positions", default=None, lo=0.0,
+           lo_open=True, hi=180.0),
     ),
 }
 
@@ -539,6 +546,7 @@ def _parse_coupling(d: Mapping, path: str, where: str) -> Coupling:
         rear_x_m=_sn("coupling", d, "rear_x_m", path, where),
         height_m=_sn("coupling", d, "height_m", path, where),
         roll_stiffness_Nm_per_rad=_sn("coupling", d, "roll_stiffness_Nm_per_rad", path, where),
+        articulation_limit_deg=_sn("coupling", d, "articulation_limit_deg", path, where, optional=True),
     )
 
 
