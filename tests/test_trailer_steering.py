@@ -89,10 +89,14 @@ def test_roundabout_path_following_keeps_every_unit_on_the_fifth_wheel_path(name
     steady, peak = per_unit(sc, pf)
     assert all(s is not None for s in steady)
     for i, (s, p, us, up) in enumerate(zip(steady, peak, u_steady, u_peak), start=1):
-        ref = abs(us) if us is not None else up  # unsteered: its steady value, or its peak when it spirals in
-        assert ref > 2.0, (name, i, ref)
         assert abs(s) <= BOUND[name], (name, i, s)
-        assert abs(s) <= 0.2 * ref, (name, i, s, ref)
+        if us is None:
+            # unsteered, this unit has no steady state: the chain spirals in and folds onto the contact
+            # limits (a jack-knife), so there is no steady value to compare with
+            assert unst.summary["jackknife"], (name, i)
+            continue
+        assert abs(us) > 2.0, (name, i, us)
+        assert abs(s) <= 0.2 * abs(us), (name, i, s, us)
         assert p <= BOUND[name] + 0.1, (name, i, p)  # no entry or exit transient beyond the steady error
     assert not pf.summary["jackknife"]
 
