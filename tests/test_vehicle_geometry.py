@@ -110,4 +110,5 @@ def test_describe_cli_json_unladen_and_plot(tmp_path, capsys):
     assert empty["total_mass_kg"] == pytest.approx(sum(u.unladen.mass_kg if u.unladen else u.mass_kg for u in v.units))
     # an emptier semitrailer rolls over later (lower CG)
     assert empty["units"][1]["static_rollover_threshold_g"] > laden["units"][1]["static_rollover_threshold_g"]
-    assert [c["articulation_limit_deg"] for c in laden["couplings"]] == [None]  # not in the vehicle files yet
+    # derived where the outlines meet (artic_env/dynamics/contact.py; tests/test_contact.py checks the geometry)
+    assert [round(c["articulation_limit_deg"], 1) for c in laden["couplings"]] == [109.2]
