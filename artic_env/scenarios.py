@@ -67,7 +67,7 @@ def defaults() -> dict:
 
 
 # Runner parameters whose default is null (off) but which take a number when set.
-NULLABLE_NUMBERS = ("mu_right", "speed_kmh", "initial_speed_kmh", "throttle_until_s", "brake_start_s", "brake_start_m")
+NULLABLE_NUMBERS = ("mu_right", "speed_kmh", "hold_steer_deg", "initial_speed_kmh", "throttle_until_s", "brake_start_s", "brake_start_m")
 # Sizes checked before anything is allocated: the route is sampled every 0.25 m and every step keeps a row.
 MAX_ROUTE_LENGTH_M = 200_000.0
 MAX_STEPS = 200_000
@@ -400,11 +400,19 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
     dt, nsub = float(p["dt"]), int(p["substeps"])
     u_target = None if p["speed_kmh"] is None else p["speed_kmh"] / 3.6
     u0 = (p["initial_speed_kmh"] / 3.6) if p["initial_speed_kmh"] is not None else (u_target or 0.0)
-    # place the front axle centre at the start of the route, heading along it
-    xy0, h0, _ = route.at(0.0)
+    # place the front axle centre at the start of the route, heading along it; reversing (a negative target
+    # speed) starts at the route's end, facing along it, and backs towards its start
+    reversing = u_target is not None and u_target < 0.0
+    xy0, h0, _ = route.at(route.length if reversing else 0.0)
     x_front = params.axle_field("x")[0, 0]
     start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
-    state = dyn.initial_state(params, speed=u0, yaw=float(h0), x=start[0], y=start[1])
+    art0 = p["initial_articulation_deg"]
+    if art0 != 0.0 and params.n_couplings == 0:
+        raise ScenarioError("initial_articulation_deg: the vehicle has no coupling to articulate")
+    if abs(art0) >= 90.0:
+        raise ScenarioError(f"initial_articulation_deg: must lie within -90 .. 90, got {art0}")
+    state = dyn.initial_state(params, speed=u0, yaw=float(h0), x=start[0], y=start[1],
+                              articulation=math.radians(art0) if art0 != 0.0 else None)
     gains = DriverGains(preview_m=p["driver_preview_m"], lateral_gain=p["driver_lateral_gain"],
                         heading_gain=p["driver_heading_gain"], speed_gain_per_s=p["speed_gain_per_s"])
     driver = Driver(route, params, gains)
@@ -461,6 +469,8 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
                 if held is None:
                     held = state.steer[:, steer_units0[0]].copy()
                 delta = held
+            if p["hold_steer_deg"] is not None:
+                delta = np.full(1, math.radians(p["hold_steer_deg"]))
             inputs.steer[:] = law(state, trail)
             for a in steer_units0:
                 inputs.steer[:, a] = delta

@@ -12,9 +12,17 @@ positive to the right of the route, so a positive error steers left) and psi_rou
 heading there. At low speed it places the front wheels along the route tangent, so it steers the
 kinematic angle of a steady turn without any model of the vehicle.
 
-Longitudinal: proportional speed control (seed 001 section 4.2), a_cmd = k_v (u_ref - u); a positive
-command becomes drive torque on the driven axle(s), a negative one service braking in proportion to
-each wheel's static load.
+Longitudinal: proportional speed control (seed 001 section 4.2), a_cmd = k_v (u_ref - u). The gear
+follows the sign of the target: forward for u_ref >= 0, reverse for u_ref < 0 (the drive torque is then
+negative). A command along the gear's direction becomes drive torque on the driven axle(s), one against
+it service braking in proportion to each wheel's static load. Gear change through zero: while the
+vehicle still rolls against the gear faster than ``shift_speed`` (forward with reverse selected, or
+backwards with forward selected) the command brakes it instead of driving, so the drive only engages
+near standstill. Forward with the vehicle rolling forward this is the seed's law unchanged.
+
+In reverse the steering law is the same (front-axle point on the route, heading term): it keeps the
+tractor on the route but does nothing to stabilise a trailer, whose articulation is open-loop
+unstable in reverse (a reversing controller, e.g. ``artic_env.control.reverse``, steers for that).
 """
 from __future__ import annotations
 
@@ -35,6 +43,7 @@ class DriverGains:
     heading_gain: float = 1.0  # k_psi
     soft_speed: float = 1.0  # u_soft, m/s
     speed_gain_per_s: float = 1.0  # k_v, (m/s^2) per (m/s)
+    shift_speed: float = 0.3  # m/s: rolling against the selected gear faster than this brakes instead of driving
 
 
 class Driver:
@@ -93,10 +102,17 @@ class Driver:
         return (self.last if proj is None else proj).s - self.gains.preview_m
 
     def speed(self, state: State, u_ref) -> tuple[np.ndarray, np.ndarray]:
-        """Drive torque (N,) and service brake torques (N, A, 2) holding the speed ``u_ref``."""
-        a_cmd = self.gains.speed_gain_per_s * (np.asarray(u_ref, float) - state.vel[:, 0, 0])
-        drive = np.where(a_cmd > 0, a_cmd * self.mass * self.drive_R, 0.0)
-        decel = np.maximum(-a_cmd, 0.0)
+        """Drive torque (N,) and service brake torques (N, A, 2) holding the speed ``u_ref`` (m/s, negative:
+        reverse gear, negative drive torque)."""
+        u_ref = np.asarray(u_ref, float)
+        u = state.vel[:, 0, 0]
+        a_cmd = self.gains.speed_gain_per_s * (u_ref - u)
+        reverse = u_ref < 0.0
+        along = np.where(reverse, a_cmd < 0, a_cmd > 0)  # the command pushes in the gear's direction
+        against = np.where(reverse, u > self.gains.shift_speed, u < -self.gains.shift_speed)
+        traction = along & ~against
+        drive = np.where(traction, a_cmd * self.mass * self.drive_R, 0.0)
+        decel = np.where(traction, 0.0, np.abs(a_cmd))
         brake = service_brake(self.params, self.static_fz, decel)
         return drive, brake
 

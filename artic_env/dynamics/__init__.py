@@ -127,8 +127,11 @@ def static_loads(params: Params) -> np.ndarray:
     return out
 
 
-def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
-    """All units in line, heading ``yaw``, tractor CG at (x, y), rolling at ``speed`` (m/s)."""
+def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0, articulation=None) -> State:
+    """All units in line, heading ``yaw``, tractor CG at (x, y), rolling at ``speed`` (m/s, negative: in
+    reverse). ``articulation`` (rad; scalar, (C,) or (N, C)), if given, bends the chain at its couplings
+    (Gamma_j = psi_j - psi_{j+1}): the trailing units' yaw follows from it, their CG velocities from the
+    coupling constraints at zero yaw rates, and each wheel spins with its unit's longitudinal speed."""
     N, U, A, C = params.n_envs, params.n_units, params.n_axles, params.n_couplings
     speed = np.broadcast_to(np.asarray(speed, dtype=float), (N,)).copy()
     yaw0 = np.broadcast_to(np.asarray(yaw, dtype=float), (N,)).copy()
@@ -139,6 +142,17 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
         tyre=np.zeros((N, A, 2, NT)), hitch=np.zeros((N, max(C, 0), 2)), acc=np.zeros((N, U, 2)))
     st.vel[:, :, 0] = speed[:, None]
     st.omega[:] = (speed[:, None] / params.axle_field("r"))[:, :, None]
+    if articulation is not None and C > 0:
+        art = np.broadcast_to(np.asarray(articulation, dtype=float), (N, C))
+        if not np.isfinite(art).all() or (np.abs(art) >= math.pi / 2).any():
+            raise ValueError(f"initial articulation must be finite and within +-90 deg, got {articulation!r}")
+        st.yaw[:, 1:] = yaw0[:, None] - np.cumsum(art, axis=1)
+        for j in range(C):  # coupling point velocity of unit j, in unit j+1's frame (zero yaw rates)
+            c, s = np.cos(art[:, j]), np.sin(art[:, j])
+            w0, w1 = st.vel[:, j, 0].copy(), st.vel[:, j, 1].copy()
+            st.vel[:, j + 1, 0] = c * w0 - s * w1
+            st.vel[:, j + 1, 1] = s * w0 + c * w1
+        st.omega[:] = (st.vel[:, params.axle_unit, 0] / params.axle_field("r"))[:, :, None]
     st.tyre[..., T_FZQS] = st.fz
     st.tyre[..., T_FZ] = st.fz
     if params.model == "spatial":
@@ -148,6 +162,8 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0) -> State:
         euler[:, :, 2] = st.yaw
         w6 = np.zeros((N, U, 6))
         w6[:, :, 0] = speed[:, None]
+        if articulation is not None and C > 0:
+            w6[:, :, :2] = st.vel[:, :, :2]
         st = SpatialState(*(getattr(st, f.name) for f in fields(State)), xyz=xyz, euler=euler, w6=w6,
                           hitch3=np.zeros((N, max(C, 0), 3)), drift=np.zeros(N), lifted_s=np.zeros((N, U)))
     return st

@@ -8,8 +8,11 @@ params:
   dt: 0.05                       # control and output step, s (20 Hz rows)
   substeps: 10                   # integrator substeps per dt
   duration_s: 20.0               # the run always lasts this long unless stop_on_event
-  speed_kmh: 50.0                # driver's target speed; null: hold the speed reached after the throttle phase
+  speed_kmh: 50.0                # driver's target speed; null: hold the speed reached after the throttle phase;
+                                 # negative: reverse gear, starting at the route's end and backing along it
   initial_speed_kmh: null        # null: start at speed_kmh
+  initial_articulation_deg: 0.0  # every coupling starts bent by this (psi_front - psi_rear, deg; positive: the trailer rear swung to the left)
+  hold_steer_deg: null           # a number: the front steer is held at this angle instead of the driver's steering
   throttle_until_s: null         # full-throttle phase from t = 0 (seed 000 scenario 1)
   throttle: 1.0                  # fraction of the maximum drive torque during that phase
   grade_deg: 0.0                 # road grade, positive uphill
