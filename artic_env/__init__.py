@@ -13,6 +13,7 @@ _ENVS = {
     "ArticTrailerSteer-v0": ("trailer_steer", "ArticTrailerSteer"),
     "ArticSplitBrake-v0": ("split_brake", "ArticSplitBrake"),
     "ArticLaneChange-v0": ("lane_change", "ArticLaneChange"),
+    "ArticReverse-v0": ("reverse", "ArticReverse"),
 }
 
 

@@ -197,3 +197,14 @@ def test_reversing_is_open_loop_unstable_forward_is_stable(model, vehicle):
     assert abs(rev["art"][-1]) > 0.6 * kin > math.radians(2.0 * 1.5)
     assert abs(fwd["art"][-1]) < math.radians(2.0) * 1.6 * math.exp(-1.5 * T / L2)
     assert np.sign(rev["art"][-1]) == 1.0
+
+
+def test_reverse_straight_scenario_grows_backwards_and_decays_forwards():
+    from artic_env.scenarios import load_scenario, run
+    rev = run(load_scenario("reverse-straight", {"duration_s": 10.0}))
+    fwd = run(load_scenario("reverse-straight", {"duration_s": 10.0, "speed_kmh": 5.4}))
+    a_rev, a_fwd = rev.columns["articulation0_deg"], fwd.columns["articulation0_deg"]
+    assert a_rev[0] == pytest.approx(2.0) and a_fwd[0] == pytest.approx(2.0)
+    assert a_rev[-1] > 5.0 and a_fwd[-1] < 0.5
+    assert rev.columns["speed_kmh"][-1] == pytest.approx(-5.4, abs=0.2)
+    assert rev.columns["s_m"][-1] < rev.columns["s_m"][0] - 10.0  # backed along the route from its end

@@ -16,11 +16,14 @@ Each is a small object built from an environment: ``ctrl = make_controller("ebs"
 - ``ra-feedback``: high-speed trailer steering against rearward amplification: each steered unit's axles steer
   in proportion to its yaw-rate error against the tractor's yaw rate delayed by the travel time to the unit
   (ArticLaneChange).
+- ``lqr``: reversing to a dock, LQR on the linearised kinematic reversing model about the straight
+  equilibrium along the bay's centreline (``artic_env/control/reverse.py``; ArticReverse).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from .reverse import ReverseLQR
 from .trailer_steering import PathFollowing as _PathFollowingLaw
 
 
@@ -221,7 +224,8 @@ class RAFeedback:
 
 
 CONTROLLERS = {"driver": PlainDriver, "ebs": EBS, "esc": ESC, "unsteered": Unsteered,
-               "path-following": PathFollowingController, "ra-feedback": RAFeedback}
+               "path-following": PathFollowingController, "ra-feedback": RAFeedback,
+               "lqr": ReverseLQR}
 
 
 def make_controller(name: str, env, **kw):

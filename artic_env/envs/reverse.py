@@ -1,0 +1,248 @@
+"""ArticReverse-v0: back the trailer's rear to a loading dock, with tyres, inertia and load (issue 14).
+
+## Description
+The truck backer-upper on the dynamic core. A loading bay: the dock face is the line x = 0 of the dock frame,
+two side walls run out from it at y = +- ``bay_half_width_m`` for ``wall_length_m``; the bay's centreline is
+the +x axis. The combination (default ``tractor-semitrailer``) starts at rest facing out of the bay, its
+rearmost unit's rear ``start_distance_m`` from the dock, ``start_lateral_m`` off the centreline, the
+rearmost unit's heading ``start_heading_deg`` off the centreline and every coupling articulated by
+``start_articulation_deg`` (all uniform in their ranges). Reversing is open-loop unstable: with the steer
+held straight the articulation grows until the combination jack-knifes or a unit hits a wall. The agent
+steers the tractor and commands the speed (reverse, or forward to pull up).
+
+## Action space
+``Box(-1, 1, (2,))``:
+
+| index | action | scaling |
+|-------|--------|---------|
+| 0 | tractor front road-wheel steer angle command | x ``steer_max_deg`` (the core's steer rate limit applies) |
+| 1 | target speed of the speed controller | ``reverse_speed_kmh`` + a x ``speed_span_kmh`` (default -5.4 + 7.2 a km/h: -12.6 .. +1.8) |
+
+Zero action is the plain driver: steer straight, reversing at ``reverse_speed_kmh``. The speed controller
+is the driver's (reverse gear for a negative target; through zero it brakes to a stop before the drive
+engages in the other direction).
+
+## Observation space
+``Box(-10, 10, (n,), float32)``, n = 7 + 2C (C couplings):
+
+| index | observation | scaling |
+|-------|-------------|---------|
+| 0, 1 | rear centre of the rearmost unit in the dock frame: distance out from the dock x, lateral y | / 20 m, / ``bay_half_width_m`` |
+| 2 | heading error of the rearmost unit (its heading minus the centreline's, wrapped) | / 0.5 rad |
+| 3 .. 2 + C | articulation angles, front to rear | / 0.5 rad |
+| 3 + C .. 2 + 2C | articulation rates | / 0.5 rad/s |
+| 3 + 2C, 4 + 2C | tractor speeds u, v | / 2 m/s, / 0.5 m/s |
+| 5 + 2C | tractor yaw rate | / 0.5 rad/s |
+| 6 + 2C | tractor front steer angle | / ``steer_max_deg`` |
+
+## Rewards
+Per step: ``reward_progress`` x the decrease of the distance from the rear centre to the dock point (m)
+- ``reward_time``; ``reward_success`` on docking, ``reward_failure`` on a failure.
+
+## Episode end
+Terminated when the rear centre of the rearmost unit reaches ``dock_reach_m`` from the dock face: success if
+it is within ``dock_tolerance_m`` of the centreline, its heading within ``dock_heading_tolerance_deg`` and
+the tractor slower than ``success_speed_kmh``, else the failure ``missed_dock``. Other failures: ``jackknife``
+(any |articulation| > ``jackknife_deg``, standing for the units' contact limit), ``wall`` (a corner of any
+unit's outline past a side wall within its length, or behind the dock face: a geometric check of the unit
+rectangles; the walls are straight, so corners suffice while a wall's open end is not inside an outline),
+``rollover``; ``timeout`` when truncated after ``max_episode_steps``. ``info`` adds ``failure``,
+``dock_x_m``, ``dock_lateral_m``, ``dock_heading_deg`` (the rear's pose in the dock frame) and, at the end,
+the same for scoring (``episode_metrics``).
+
+## Arguments
+``gymnasium.make("ArticReverse-v0", vehicle="tractor-semitrailer", model="yaw-roll", render_mode=None,
+**overrides)``: ``vehicle="car-trailer"`` for a car and trailer (give it a matching bay, e.g.
+``bay_half_width_m=2.5``), multi-trailer combinations (``b-double``, ...) as a hard mode; ``model="spatial"``
+runs seed 000's 6-DOF model; ``mu`` (a range) the road friction; every key of
+``configs/envs/ArticReverse-v0.yaml`` can be overridden.
+
+## Version history
+- v0: first release.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import dynamics as dyn
+from ..dynamics.common import wrap_angle
+from ..roads import Route
+from .base import ArticTask
+from .shells import ArticEnv, ArticVectorEnv
+
+# failure kinds of this task (info['failure']); index 0 is "none"
+REVERSE_FAILURES = ("none", "jackknife", "wall", "missed_dock", "rollover", "timeout")
+REVERSE_FAILURE_NAMES = np.array(REVERSE_FAILURES, dtype=object)
+
+
+def unit_corners(state: dyn.State, params, cg=None) -> np.ndarray:
+    """World corners (N, U, 4, 2) of every unit's outline rectangle (front_x_m .. rear_x_m, width_m)."""
+    cg = dyn.unit_positions(state, params) if cg is None else cg
+    xf, xr = params.unit_field("xf"), params.unit_field("xr")
+    w = 0.5 * params.unit_field("w")
+    bx = np.stack([xf, xf, xr, xr], axis=-1)  # (N, U, 4)
+    by = np.stack([w, -w, -w, w], axis=-1)
+    c, s = np.cos(state.yaw)[..., None], np.sin(state.yaw)[..., None]
+    return np.stack([cg[..., 0:1] + c * bx - s * by, cg[..., 1:2] + s * bx + c * by], axis=-1)
+
+
+def wall_contact(corners: np.ndarray, half_width: float, wall_length: float) -> np.ndarray:
+    """(N,) bool: a corner (N, U, 4, 2) behind the dock face (x < 0) or past a side wall (|y| > half width
+    with 0 <= x <= wall length)."""
+    x, y = corners[..., 0], corners[..., 1]
+    hit = (x < 0.0) | ((np.abs(y) > half_width) & (x <= wall_length))
+    return hit.any(axis=(1, 2))
+
+
+class ReverseTask(ArticTask):
+    env_id = "ArticReverse-v0"
+    route_capacity = 512
+    episode_metrics = ("dock_lateral_m", "dock_heading_deg")
+    failure_kinds = REVERSE_FAILURES[1:]
+
+    def setup(self):
+        if self.C == 0:
+            raise ValueError(f"{self.env_id}: vehicle {self.vehicle.name!r} has no coupling; reversing a trailer "
+                             "needs an articulated vehicle")
+        self.u_ref = np.zeros(self.N)
+        self.dist = np.zeros(self.N)
+        self.dock_pose = np.zeros((self.N, 3))
+
+    @property
+    def action_size(self):
+        return 2
+
+    @property
+    def observation_size(self):
+        return 7 + 2 * self.C
+
+    @property
+    def obs_slices(self) -> dict:
+        C = self.C
+        return {"dock": slice(0, 3), "articulation": slice(3, 3 + C), "articulation_rate": slice(3 + C, 3 + 2 * C),
+                "speed": slice(3 + 2 * C, 5 + 2 * C), "yaw_rate": slice(5 + 2 * C, 6 + 2 * C),
+                "steer": slice(6 + 2 * C, 7 + 2 * C)}
+
+    def default_route(self):
+        # the bay's centreline, out from the dock (the driver's projection and lane error use it)
+        return Route([{"straight": {"length_m": 120.0}}], ds=0.5, tail_m=20.0, lead_m=20.0)
+
+    def sample_episode(self, rng):
+        c = self.cfg
+        return {"speed": 0.0, "mu": rng.uniform(*c["mu"]),
+                "distance": rng.uniform(*c["start_distance_m"]), "lateral": rng.uniform(*c["start_lateral_m"]),
+                "heading": math.radians(rng.uniform(*c["start_heading_deg"])),
+                "articulation": np.radians(rng.uniform(*c["start_articulation_deg"], size=self.C))}
+
+    def make_route(self, ep):
+        if not hasattr(self, "_route"):
+            self._route = self.default_route()
+        return self._route
+
+    def _start_state(self, i: int):
+        """The episode's start pose: the rearmost unit's rear at (distance, lateral) heading ``heading``, the
+        chain bent by ``articulation``, at rest."""
+        ep = {k: v[i] for k, v in self.ep.items()}
+        pi = self.variant_params(ep.get("load", 1.0), np.full((self.A, 2), float(ep["mu"])))
+        art = np.atleast_1d(ep["articulation"])
+        yaw_last = float(ep["heading"])
+        yaws = yaw_last + np.concatenate([np.cumsum(art[::-1])[::-1], [0.0]])  # psi_i = psi_last + sum Gamma_j, j >= i
+        xr_last = pi.unit_field("xr")[0, -1]
+        cg = np.array([ep["distance"], ep["lateral"]]) - xr_last * np.array([math.cos(yaw_last), math.sin(yaw_last)])
+        for j in range(self.C - 1, -1, -1):  # forward through the couplings to the tractor
+            hitch = cg + pi.coupling_field("xr")[0, j] * np.array([math.cos(yaws[j + 1]), math.sin(yaws[j + 1])])
+            cg = hitch - pi.coupling_field("xf")[0, j] * np.array([math.cos(yaws[j]), math.sin(yaws[j])])
+        return dyn.initial_state(pi, speed=0.0, yaw=float(yaws[0]), x=cg[0], y=cg[1], articulation=art)
+
+    def on_reset(self, idx):
+        mask = np.zeros(self.N, bool)
+        mask[idx] = True
+        for i in idx:
+            self.state.assign(int(i), self._start_state(int(i)))
+        self.geo = dyn.geometry(self.state, self.params)
+        self.driver.reset(self.state, mask, front_axle=self.geo["axle"][:, 0])
+        self.trail.reset(self._lead_point(self.geo), self.state.yaw[:, 0], mask=mask)
+        self.u_ref[idx] = 0.0
+        pose = self.rear_pose()
+        self.dock_pose[idx] = pose[idx]
+        self.dist[idx] = np.hypot(pose[idx, 0], pose[idx, 1])
+
+    def reset_info(self, i):
+        return {"mu": float(self.ep["mu"][i]), "start_distance_m": float(self.ep["distance"][i]),
+                "start_lateral_m": float(self.ep["lateral"][i]),
+                "start_heading_deg": float(np.degrees(self.ep["heading"][i])),
+                "start_articulation_deg": float(np.degrees(self.ep["articulation"][i][0]))}
+
+    def rear_pose(self) -> np.ndarray:
+        """(N, 3): the rearmost unit's rear centre (x, y) in the dock frame and its heading error (rad)."""
+        rear = self.geo["rear"][:, -1]
+        return np.concatenate([rear, wrap_angle(self.state.yaw[:, -1:])], axis=1)
+
+    def apply_action(self, a):
+        c = self.cfg
+        inputs = dyn.Inputs.zeros(self.params)
+        inputs.steer[:, self.steer_axles_tractor] = (a[:, 0] * math.radians(c["steer_max_deg"]))[:, None]
+        self.u_ref = (c["reverse_speed_kmh"] + a[:, 1] * c["speed_span_kmh"]) / 3.6
+        inputs.drive[:], inputs.brake[:] = self.driver.speed(self.state, self.u_ref)
+        return inputs
+
+    def observe(self):
+        st, c = self.state, self.cfg
+        pose = self.rear_pose()
+        art = dyn.articulation(st)
+        art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
+        steer = st.steer[:, self.steer_axles_tractor[0]] / math.radians(c["steer_max_deg"])
+        return np.concatenate([pose[:, :1] / 20.0, pose[:, 1:2] / c["bay_half_width_m"], pose[:, 2:3] / 0.5,
+                               art / 0.5, art_rate / 0.5, st.vel[:, 0, :1] / 2.0, st.vel[:, 0, 1:2] / 0.5,
+                               st.vel[:, 0, 2:3] / 0.5, steer[:, None]], axis=1)
+
+    def evaluate(self, prev, info):
+        c = self.cfg
+        pose = self.rear_pose()
+        self.dock_pose = pose
+        corners = unit_corners(self.state, self.params, self.geo["cg"])
+        wall = wall_contact(corners, c["bay_half_width_m"], c["wall_length_m"])
+        docked = pose[:, 0] <= c["dock_reach_m"]
+        aligned = (np.abs(pose[:, 1]) <= c["dock_tolerance_m"]) \
+            & (np.abs(pose[:, 2]) <= math.radians(c["dock_heading_tolerance_deg"])) \
+            & (np.abs(self.state.vel[:, 0, 0]) * 3.6 <= c["success_speed_kmh"])
+        fail = np.zeros(self.N, np.int64)
+        fail[docked & ~aligned] = REVERSE_FAILURES.index("missed_dock")
+        fail[wall] = REVERSE_FAILURES.index("wall")
+        fail[info["jackknife"]] = REVERSE_FAILURES.index("jackknife")
+        fail[info["rollover"]] = REVERSE_FAILURES.index("rollover")
+        success = docked & aligned & (fail == 0)
+        terminated = success | (fail > 0)
+        fail[~terminated & (self.steps >= self.max_steps)] = REVERSE_FAILURES.index("timeout")
+        dist = np.hypot(pose[:, 0], pose[:, 1])
+        reward = (c["reward_progress"] * (self.dist - dist) - c["reward_time"]
+                  + np.where(success, c["reward_success"], 0.0)
+                  + np.where(terminated & ~success, c["reward_failure"], 0.0))
+        self.dist = dist
+        info["failure"] = REVERSE_FAILURE_NAMES[fail]
+        info["dock_x_m"] = pose[:, 0].copy()
+        info["dock_lateral_m"] = pose[:, 1].copy()
+        info["dock_heading_deg"] = np.degrees(pose[:, 2])
+        return reward, terminated, success
+
+    def draw_scene(self, ax, i: int) -> None:
+        """The bay for :class:`artic_env.render.Renderer`: dock face and side walls, the dock tolerance."""
+        c = self.cfg
+        W, L, tol = c["bay_half_width_m"], c["wall_length_m"], c["dock_tolerance_m"]
+        ax.plot([0.0, 0.0], [-W - 3.0, W + 3.0], color="k", lw=3)
+        for sgn in (-1.0, 1.0):
+            ax.plot([0.0, L], [sgn * W, sgn * W], color="0.2", lw=2.5)
+        ax.plot([0.0, 0.0], [-tol, tol], color="tab:green", lw=6)
+        ax.plot([0.0, L + 30.0], [0.0, 0.0], color="0.6", lw=1, ls="--")
+
+
+class ArticReverseEnv(ArticEnv):
+    __doc__ = __doc__
+    task_cls = ReverseTask
+
+
+class ArticReverseVectorEnv(ArticVectorEnv):
+    __doc__ = __doc__
+    task_cls = ReverseTask
