@@ -42,12 +42,15 @@ class Renderer:
         r = t.routes
         m = np.hypot(r.xy[i, :, 0] - cx, r.xy[i, :, 1] - cy) < 1.5 * self.view
         xy, hd = r.xy[i, m], r.heading[i, m]
-        half = t.cfg.get("lane_half_width_m", 1.75) + 1.3
-        nrm = np.stack([-np.sin(hd), np.cos(hd)], axis=1)
-        ax.plot(xy[:, 0], xy[:, 1], color="0.6", lw=1, ls="--")
-        for sgn in (-1, 1):
-            e = xy + sgn * half * nrm
-            ax.plot(e[:, 0], e[:, 1], color="0.3", lw=1.5)
+        if hasattr(t, "draw_scene"):  # a task with its own scene (ArticReverse-v0: the bay and the dock)
+            t.draw_scene(ax, i)
+        else:
+            half = t.cfg.get("lane_half_width_m", 1.75) + 1.3
+            nrm = np.stack([-np.sin(hd), np.cos(hd)], axis=1)
+            ax.plot(xy[:, 0], xy[:, 1], color="0.6", lw=1, ls="--")
+            for sgn in (-1, 1):
+                e = xy + sgn * half * nrm
+                ax.plot(e[:, 0], e[:, 1], color="0.3", lw=1.5)
         tr = np.array(self.trails)
         for u in range(p.n_units):
             ax.plot(tr[:, u, 0], tr[:, u, 1], lw=0.8, color=f"C{u}", alpha=0.7)

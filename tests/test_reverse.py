@@ -208,3 +208,105 @@ def test_reverse_straight_scenario_grows_backwards_and_decays_forwards():
     assert a_rev[-1] > 5.0 and a_fwd[-1] < 0.5
     assert rev.columns["speed_kmh"][-1] == pytest.approx(-5.4, abs=0.2)
     assert rev.columns["s_m"][-1] < rev.columns["s_m"][0] - 10.0  # backed along the route from its end
+
+
+# ---------------------------------------------------------------------------------------------
+# ArticReverse-v0
+# ---------------------------------------------------------------------------------------------
+def test_reverse_env_starts_at_the_sampled_pose_at_rest_inside_the_bay():
+    import gymnasium as gym
+    import artic_env  # noqa: F401
+    from artic_env.envs.reverse import unit_corners, wall_contact
+    env = gym.make_vec("ArticReverse-v0", num_envs=64)
+    obs, info = env.reset(seed=777)
+    task = env.task
+    c = task.cfg
+    pose = task.rear_pose()
+    np.testing.assert_allclose(pose[:, 0], info["start_distance_m"], atol=1e-9)
+    np.testing.assert_allclose(pose[:, 1], info["start_lateral_m"], atol=1e-9)
+    np.testing.assert_allclose(np.degrees(pose[:, 2]), info["start_heading_deg"], atol=1e-9)
+    np.testing.assert_allclose(np.degrees(dyn.articulation(task.state)[:, 0]), info["start_articulation_deg"], atol=1e-9)
+    assert (np.abs(task.state.vel) == 0).all()
+    for key in ("start_distance_m", "start_lateral_m", "start_heading_deg", "start_articulation_deg"):
+        lo, hi = c[key]
+        assert lo <= info[key].min() and info[key].max() <= hi and info[key].std() > 0.2 * (hi - lo) / math.sqrt(12)
+    assert not wall_contact(unit_corners(task.state, task.params), c["bay_half_width_m"], c["wall_length_m"]).any()
+    np.testing.assert_allclose(obs[:, 0], pose[:, 0] / 20.0, rtol=1e-6)
+
+
+def test_wall_contact_geometry():
+    from artic_env.envs.reverse import wall_contact
+    box = np.array([[1.0, -1.0], [1.0, 1.0], [5.0, 1.0], [5.0, -1.0]])[None, None]  # (1, 1, 4, 2)
+    assert not wall_contact(box, 1.5, 10.0)[0]
+    assert wall_contact(box + [0.0, 0.6], 1.5, 10.0)[0]          # past the left wall
+    assert not wall_contact(box + [10.0, 0.6], 1.5, 10.0)[0]     # beyond the walls' end
+    assert wall_contact(box - [1.5, 0.0], 1.5, 10.0)[0]          # behind the dock face
+
+
+def test_reverse_env_docks_with_lqr_and_not_with_the_plain_driver():
+    """On 100 episodes (seeds 9000..9099, not used in development): the plain driver (steer straight)
+    docks in at most 10 %, the LQR reversing controller in at least 80 %; every LQR success ends within the
+    dock tolerance."""
+    from agents.evaluate import evaluate
+    drv, _ = evaluate("ArticReverse-v0", "driver", episodes=100, seed=9000)
+    lqr, _ = evaluate("ArticReverse-v0", "lqr", episodes=100, seed=9000)
+    assert drv["success_rate"] <= 0.10
+    assert lqr["success_rate"] >= 0.80
+    assert lqr["failure_rates"]["jackknife"] == 0.0 and lqr["failure_rates"]["wall"] <= 0.05
+
+
+def test_reverse_env_success_means_the_pose_tolerance_and_failures_are_named():
+    import gymnasium as gym
+    import artic_env  # noqa: F401
+    from artic_env.control.stability import make_controller
+    env = gym.make_vec("ArticReverse-v0", num_envs=16)
+    ctrl = make_controller("lqr", env)
+    obs, _ = env.reset(seed=31)
+    c = env.task.cfg
+    done = np.zeros(16, bool)
+    ends = []
+    for _ in range(env.task.max_steps + 1):
+        obs, r, term, trunc, infos = env.step(ctrl(obs))
+        new = (term | trunc) & ~done
+        for i in np.nonzero(new)[0]:
+            fi = infos["final_info"]
+            ends.append((fi["is_success"][i], fi["failure"][i], fi["dock_x_m"][i], fi["dock_lateral_m"][i],
+                         fi["dock_heading_deg"][i]))
+        done |= term | trunc
+        if done.all():
+            break
+    assert done.all()
+    for ok, fail, x, y, h in ends:
+        assert fail in ("none", "jackknife", "wall", "missed_dock", "rollover", "timeout")
+        assert (fail == "none") == bool(ok)
+        if ok:
+            assert x <= c["dock_reach_m"] and abs(y) <= c["dock_tolerance_m"] and abs(h) <= c["dock_heading_tolerance_deg"]
+        elif fail == "missed_dock":
+            assert x <= c["dock_reach_m"]
+    assert sum(e[0] for e in ends) >= 12
+
+
+def test_reverse_env_renders_the_bay():
+    import gymnasium as gym
+    import artic_env  # noqa: F401
+    e = gym.make("ArticReverse-v0", render_mode="rgb_array")
+    e.reset(seed=0)
+    frame = e.render()
+    assert frame.ndim == 3 and frame.std() > 5
+    e.close()
+
+
+def test_lqr_model_is_the_kinematic_chain():
+    """The linearised model's articulation dynamics for a single trailer, (y, psi0, psi1): with delta = 0
+    Gamma' = -v Gamma / L2 (unstable for v < 0), and the closed loop of the LQR gain is stable."""
+    from artic_env.control.reverse import chain_geometry, dlqr, reversing_model
+    p = build_params(load_vehicle("tractor-semitrailer"), 1)
+    L, c, _ = chain_geometry(p)
+    assert c[0] == pytest.approx(-0.35) and L[1] == pytest.approx(8.1 + 2 * 1.31 ** 2 / (3 * 8.1))
+    A, B = reversing_model(L, c, -1.5)
+    g = np.array([0.0, 0.01, 0.0])  # psi0 - psi1 = 0.01
+    dG = (A @ g)[1] - (A @ g)[2]
+    assert dG == pytest.approx(1.5 * 0.01 / L[1])
+    K, Ad, Bd = dlqr(A, B, 0.05, np.eye(3), 1.0)
+    assert np.abs(np.linalg.eigvals(Ad - np.outer(Bd[:, 0], K))).max() < 1.0
+    assert np.abs(np.linalg.eigvals(Ad)).max() > 1.0 - 1e-12
