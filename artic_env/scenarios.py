@@ -27,6 +27,7 @@ import yaml
 from . import dynamics as dyn
 from .control.driver import BrakeProfile, Driver, DriverGains
 from .control.trailer_steering import STEERING_LAWS, make_trailer_steering
+from .dynamics.common import wrap_angle
 from .dynamics.params import build_params
 from .metrics import PathHistory, jackknife_flags, ltr, rollover_flags
 from .roads import Route, RouteError, route_from_spec
@@ -97,7 +98,7 @@ def _type_check(key: str, value: Any, default: Any, where: str) -> Any:
     return value
 
 
-_CHOICES = {"model": dyn.MODELS, "brake_on": ("all", "tractor", "trailers", "none"),
+_CHOICES = {"model": dyn.MODELS, "brake_on": ("all", "tractor", "trailers", "none"), "reverse_steering": ("driver", "lqr"),
             "trailer_steering": STEERING_LAWS}
 
 
@@ -401,18 +402,38 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
     u_target = None if p["speed_kmh"] is None else p["speed_kmh"] / 3.6
     u0 = (p["initial_speed_kmh"] / 3.6) if p["initial_speed_kmh"] is not None else (u_target or 0.0)
     # place the front axle centre at the start of the route, heading along it; reversing (a negative target
-    # speed) starts at the route's end, facing along it, and backs towards its start
+    # speed) starts with the rearmost unit's rear end at the route's end (start_offset_m to its left, the
+    # rearmost unit heading start_angle_deg off the route), facing along the route, and backs towards its start
     reversing = u_target is not None and u_target < 0.0
-    xy0, h0, _ = route.at(route.length if reversing else 0.0)
-    x_front = params.axle_field("x")[0, 0]
-    start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
     art0 = p["initial_articulation_deg"]
     if art0 != 0.0 and params.n_couplings == 0:
         raise ScenarioError("initial_articulation_deg: the vehicle has no coupling to articulate")
     if abs(art0) >= 90.0:
         raise ScenarioError(f"initial_articulation_deg: must lie within -90 .. 90, got {art0}")
+    if not reversing and (p["start_offset_m"] != 0.0 or p["start_angle_deg"] != 0.0 or p["reverse_steering"] != "driver"
+                          or p["stop_at_dock"]):
+        raise ScenarioError("start_offset_m, start_angle_deg, reverse_steering and stop_at_dock apply to reversing "
+                            "runs (a negative speed_kmh)")
+    if reversing:
+        xyE, hE, _ = route.at(route.length)
+        rear0 = xyE + p["start_offset_m"] * np.array([-math.sin(hE), math.cos(hE)])
+        art = np.full(params.n_couplings, math.radians(art0))
+        x0, y0, h0 = dyn.pose_from_rear(params, rear0, hE + math.radians(p["start_angle_deg"]), art)
+        start = np.array([x0, y0])
+    else:
+        xy0, h0, _ = route.at(0.0)
+        x_front = params.axle_field("x")[0, 0]
+        start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
     state = dyn.initial_state(params, speed=u0, yaw=float(h0), x=start[0], y=start[1],
                               articulation=math.radians(art0) if art0 != 0.0 else None)
+    lqr = None
+    if reversing and p["reverse_steering"] == "lqr":
+        from .control.reverse import ReversingLQR
+        try:
+            lqr = ReversingLQR(params, u_target, dt, float(params.axle_field("smax")[0, 0]))
+        except ValueError as e:
+            raise ScenarioError(f"reverse_steering: lqr: {e}") from e
+    dock = {}  # reversing: the rear end's pose relative to the route's start (the dock)
     gains = DriverGains(preview_m=p["driver_preview_m"], lateral_gain=p["driver_lateral_gain"],
                         heading_gain=p["driver_heading_gain"], speed_gain_per_s=p["speed_gain_per_s"])
     driver = Driver(route, params, gains)
@@ -444,6 +465,12 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
         cols["s_m"] = driver.front_s() if driver.last is not None else np.zeros(1)
         cols["lateral_error_m"] = driver.last.lateral.copy() if driver.last is not None else np.zeros(1)
         cols["speed_kmh"] = st.vel[:, 0, 0] * 3.6
+        if reversing:
+            rp = route.project(g["rear"][:, -1])
+            dock.update(s=rp.s, lateral=rp.lateral, heading=wrap_angle(st.yaw[:, -1] - rp.heading))
+            cols["rear_s_m"] = rp.s
+            cols["rear_lateral_m"] = rp.lateral
+            cols["rear_heading_error_deg"] = np.degrees(dock["heading"])
         cols["brake_level"] = np.array([0.0 if brake_t0 is None else
                                         float(p["brake_level"]) * min((st.t[0] - brake_t0) / max(p["brake_ramp_s"], 1e-9), 1.0)])
         rows.append({k: float(v[0]) for k, v in cols.items()})
@@ -469,6 +496,8 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
                 if held is None:
                     held = state.steer[:, steer_units0[0]].copy()
                 delta = held
+            if lqr is not None:
+                delta = lqr(state.yaw, dock["lateral"], state.yaw[:, -1] - dock["heading"])
             if p["hold_steer_deg"] is not None:
                 delta = np.full(1, math.radians(p["hold_steer_deg"]))
             inputs.steer[:] = law(state, trail)
@@ -499,6 +528,9 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
                     events.append((e, float(state.t[0])))
             if ev and stop:
                 break
+            if p["stop_at_dock"] and dock["s"][0] <= p["dock_reach_m"]:
+                events.append(("docked", float(state.t[0])))
+                break
     except dyn.NonFiniteStateError as e:
         error = e
     finally:
@@ -506,6 +538,11 @@ def run(sc: Scenario, progress: bool = False, stop_on_event: bool | None = None)
             bar.close()
     columns = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     summary = summarise(sc, params, columns, events, brake_t0, brake_s0, error)
+    if reversing:  # the rear end's pose at the end, relative to the route's start (the dock)
+        summary["docked"] = any(e == "docked" for e, _ in events)
+        summary["final_rear_s_m"] = float(columns["rear_s_m"][-1])
+        summary["final_rear_lateral_m"] = float(columns["rear_lateral_m"][-1])
+        summary["final_rear_heading_error_deg"] = float(columns["rear_heading_error_deg"][-1])
     return SimResult(sc, columns, summary, error, events)
 
 

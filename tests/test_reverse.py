@@ -310,3 +310,24 @@ def test_lqr_model_is_the_kinematic_chain():
     K, Ad, Bd = dlqr(A, B, 0.05, np.eye(3), 1.0)
     assert np.abs(np.linalg.eigvals(Ad - np.outer(Bd[:, 0], K))).max() < 1.0
     assert np.abs(np.linalg.eigvals(Ad)).max() > 1.0 - 1e-12
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_reverse_dock_scenario_docks_with_lqr_steering(model):
+    from artic_env.scenarios import load_scenario, run
+    for off, ang in ((1.0, 4.0), (-1.5, -3.0)):
+        res = run(load_scenario("reverse-dock", {"model": model, "start_offset_m": off, "start_angle_deg": ang}))
+        s = res.summary
+        assert res.columns["rear_lateral_m"][0] == pytest.approx(off, abs=1e-6)
+        assert res.columns["rear_heading_error_deg"][0] == pytest.approx(ang, abs=1e-6)
+        assert s["docked"] and not s["jackknife"]
+        assert abs(s["final_rear_lateral_m"]) <= 0.3 and abs(s["final_rear_heading_error_deg"]) <= 3.0
+        assert s["final_rear_s_m"] <= 0.3
+
+
+def test_reversing_parameters_are_refused_for_forward_runs():
+    from artic_env.scenarios import ScenarioError, load_scenario, run
+    with pytest.raises(ScenarioError, match="reversing runs"):
+        run(load_scenario("reverse-dock", {"speed_kmh": 5.0}))
+    with pytest.raises(ScenarioError, match="within -90 .. 90"):
+        run(load_scenario("reverse-straight", {"initial_articulation_deg": 95.0}))

@@ -92,41 +92,60 @@ def dlqr(A, B, dt: float, Q, R: float):
     return K[0], Ad, Bd
 
 
+class ReversingLQR:
+    """The LQR reversing law for a combination (``params``, environment 0's geometry) reversing at ``v`` < 0
+    with control step ``dt``: ``delta = law(yaw, rear_lateral, ref_heading)`` from every unit's yaw (N, U), the
+    lateral offset (N,) of the rearmost unit's rear end from the reference line (positive left) and the
+    line's heading (N,); clipped to +- ``steer_max`` (rad). The weights' scales (0.3 m, 3 deg per heading,
+    10 deg of steer) were chosen on ArticReverse-v0 seeds 0-199 (tractor-semitrailer), from a 12-point grid
+    in which the neighbours of this choice all docked 200 of 200."""
+
+    def __init__(self, params, v: float, dt: float, steer_max: float, y_scale: float = 0.3,
+                 heading_scale_deg: float = 3.0, steer_scale_deg: float = 10.0):
+        if not v < 0.0:
+            raise ValueError(f"the reversing LQR needs a negative (reverse) design speed, got {v} m/s")
+        self.v, self.steer_max = float(v), float(steer_max)
+        self.L, self.c, self.xns = chain_geometry(params)
+        A, B = reversing_model(self.L, self.c, self.v)
+        U = params.n_units
+        q = np.array([1.0 / y_scale ** 2] + [1.0 / math.radians(heading_scale_deg) ** 2] * U)
+        self.K, self.Ad, self.Bd = dlqr(A, B, dt, np.diag(q), 1.0 / math.radians(steer_scale_deg) ** 2)
+        # rear end of the rearmost unit to its no-slip point, along the unit
+        self.rear_to_noslip = float(self.xns[-1] - params.unit_field("xr")[0, -1])
+
+    def state(self, yaw, rear_lateral, ref_heading):
+        psi = wrap_angle(np.asarray(yaw) - np.asarray(ref_heading)[:, None])
+        y = rear_lateral + self.rear_to_noslip * np.sin(psi[:, -1])
+        return np.concatenate([y[:, None], psi], axis=1)
+
+    def __call__(self, yaw, rear_lateral, ref_heading):
+        x = self.state(yaw, rear_lateral, ref_heading)
+        return np.clip(-x @ self.K, -self.steer_max, self.steer_max)
+
+
 class ReverseLQR:
-    """LQR reversing to the dock (see the module docstring) as normalised ArticReverse-v0 actions."""
+    """:class:`ReversingLQR` to the dock (reference line: the bay's centreline, heading 0) as normalised
+    ArticReverse-v0 actions; the speed action stays 0 (reversing at ``reverse_speed_kmh``)."""
 
     name = "lqr"
 
-    def __init__(self, env, y_scale: float = 0.5, heading_scale_deg: float = 3.0, steer_scale_deg: float = 10.0):
+    def __init__(self, env, **gains):
         self.task = task = _task(env)
         if getattr(task, "env_id", "") != "ArticReverse-v0":
             raise ValueError("lqr is the reversing controller of ArticReverse-v0")
-        p = task.params
-        self.v = task.cfg["reverse_speed_kmh"] / 3.6
-        if self.v >= 0.0:
-            raise ValueError("lqr: reverse_speed_kmh must be negative")
         self.steer_max = math.radians(task.cfg["steer_max_deg"])
-        self.L, self.c, self.xns = chain_geometry(p)
-        A, B = reversing_model(self.L, self.c, self.v)
-        U = p.n_units
-        q = np.array([1.0 / y_scale ** 2] + [1.0 / math.radians(heading_scale_deg) ** 2] * U)
-        self.K, self.Ad, self.Bd = dlqr(A, B, task.dt, np.diag(q), 1.0 / math.radians(steer_scale_deg) ** 2)
-        # rear end of the rearmost unit to its no-slip point, along the unit
-        self.rear_to_noslip = float(self.xns[-1] - p.unit_field("xr")[0, -1])
+        v = task.cfg["reverse_speed_kmh"] / 3.6
+        if v >= 0.0:
+            raise ValueError("lqr: reverse_speed_kmh must be negative")
+        self.law = ReversingLQR(task.params, v, task.dt, self.steer_max, **gains)
 
     def reset(self, mask=None):
         pass
 
-    def state(self):
-        t = self.task
-        pose = t.rear_pose()
-        psi = wrap_angle(t.state.yaw)
-        y = pose[:, 1] + self.rear_to_noslip * np.sin(psi[:, -1])
-        return np.concatenate([y[:, None], psi], axis=1)
-
     def __call__(self, obs):
-        x = self.state()
-        delta = np.clip(-x @ self.K, -self.steer_max, self.steer_max)
-        a = np.zeros((x.shape[0], 2), dtype=np.float32)
+        t = self.task
+        N = t.N
+        delta = self.law(t.state.yaw, t.rear_pose()[:, 1], np.zeros(N))
+        a = np.zeros((N, 2), dtype=np.float32)
         a[:, 0] = delta / self.steer_max
         return a

@@ -169,6 +169,21 @@ def initial_state(params: Params, speed=0.0, yaw=0.0, x=0.0, y=0.0, articulation
     return st
 
 
+def pose_from_rear(params: Params, rear_xy, yaw_last: float, articulation=None, n: int = 0):
+    """Tractor CG (x, y) and heading for a chain whose rearmost unit's rear end (its ``rear_x_m`` on its axis)
+    is at ``rear_xy`` with heading ``yaw_last``, bent by ``articulation`` (rad, (C,); None: straight), from
+    environment ``n``'s geometry: the inverse of :func:`geometry` for :func:`initial_state`'s arguments."""
+    C = params.n_couplings
+    art = np.zeros(C) if articulation is None else np.broadcast_to(np.asarray(articulation, float), (C,))
+    yaws = float(yaw_last) + np.concatenate([np.cumsum(art[::-1])[::-1], [0.0]])  # psi_i = psi_last + sum_{j>=i} Gamma_j
+    d = lambda a: np.array([math.cos(a), math.sin(a)])  # noqa: E731
+    cg = np.asarray(rear_xy, float) - params.unit_field("xr")[n, -1] * d(yaws[-1])
+    for j in range(C - 1, -1, -1):  # forward through the couplings to the tractor
+        hitch = cg + params.coupling_field("xr")[n, j] * d(yaws[j + 1])
+        cg = hitch - params.coupling_field("xf")[n, j] * d(yaws[j])
+    return float(cg[0]), float(cg[1]), float(yaws[0])
+
+
 @njit(cache=True)
 def _state_ok(pos, yaw, roll, vel, omega, fz, tyre, hitch):
     """True when ``first_non_finite`` would find nothing (same tests, one pass, no allocation)."""
@@ -343,5 +358,5 @@ def articulation(state: State) -> np.ndarray:
 
 
 __all__ = ["State", "SpatialState", "Inputs", "Params", "build_params", "initial_state", "step", "static_loads", "geometry",
-           "articulation", "unit_positions", "NonFiniteStateError", "TippedOverError", "DEFAULT_DT", "DEFAULT_SUBSTEPS", "MODELS",
+           "articulation", "unit_positions", "pose_from_rear", "NonFiniteStateError", "TippedOverError", "DEFAULT_DT", "DEFAULT_SUBSTEPS", "MODELS",
            "T_FX", "T_FY", "T_SLIP", "T_ALPHA", "T_FZQS", "T_FZ", "G"]

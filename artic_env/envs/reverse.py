@@ -147,14 +147,8 @@ class ReverseTask(ArticTask):
         ep = {k: v[i] for k, v in self.ep.items()}
         pi = self.variant_params(ep.get("load", 1.0), np.full((self.A, 2), float(ep["mu"])))
         art = np.atleast_1d(ep["articulation"])
-        yaw_last = float(ep["heading"])
-        yaws = yaw_last + np.concatenate([np.cumsum(art[::-1])[::-1], [0.0]])  # psi_i = psi_last + sum Gamma_j, j >= i
-        xr_last = pi.unit_field("xr")[0, -1]
-        cg = np.array([ep["distance"], ep["lateral"]]) - xr_last * np.array([math.cos(yaw_last), math.sin(yaw_last)])
-        for j in range(self.C - 1, -1, -1):  # forward through the couplings to the tractor
-            hitch = cg + pi.coupling_field("xr")[0, j] * np.array([math.cos(yaws[j + 1]), math.sin(yaws[j + 1])])
-            cg = hitch - pi.coupling_field("xf")[0, j] * np.array([math.cos(yaws[j]), math.sin(yaws[j])])
-        return dyn.initial_state(pi, speed=0.0, yaw=float(yaws[0]), x=cg[0], y=cg[1], articulation=art)
+        x, y, yaw0 = dyn.pose_from_rear(pi, (ep["distance"], ep["lateral"]), float(ep["heading"]), art)
+        return dyn.initial_state(pi, speed=0.0, yaw=yaw0, x=x, y=y, articulation=art)
 
     def on_reset(self, idx):
         mask = np.zeros(self.N, bool)

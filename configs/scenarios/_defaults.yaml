@@ -13,6 +13,12 @@ params:
   initial_speed_kmh: null        # null: start at speed_kmh
   initial_articulation_deg: 0.0  # every coupling starts bent by this (psi_front - psi_rear, deg; positive: the trailer rear swung to the left)
   hold_steer_deg: null           # a number: the front steer is held at this angle instead of the driver's steering
+  # reversing runs only (speed_kmh < 0): the rearmost unit's rear end starts at the route's end, the route's start is the dock
+  start_offset_m: 0.0            # the rear end's start this far left of the route
+  start_angle_deg: 0.0           # the rearmost unit's start heading off the route's
+  reverse_steering: driver       # driver (front axle on the route) | lqr (artic_env/control/reverse.py: rear end to the route)
+  stop_at_dock: false            # true: stop when the rear end comes within dock_reach_m of the route's start
+  dock_reach_m: 0.3
   throttle_until_s: null         # full-throttle phase from t = 0 (seed 000 scenario 1)
   throttle: 1.0                  # fraction of the maximum drive torque during that phase
   grade_deg: 0.0                 # road grade, positive uphill
