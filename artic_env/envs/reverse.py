@@ -47,8 +47,9 @@ the tractor slower than ``success_speed_kmh``, else the failure ``missed_dock``.
 unit's outline past a side wall within its length, or behind the dock face: a geometric check of the unit
 rectangles; the walls are straight, so corners suffice while a wall's open end is not inside an outline),
 ``rollover``; ``timeout`` when truncated after ``max_episode_steps``. ``info`` adds ``failure``,
-``dock_x_m``, ``dock_lateral_m``, ``dock_heading_deg`` (the rear's pose in the dock frame) and, at the end,
-the same for scoring (``episode_metrics``).
+``dock_x_m``, ``dock_lateral_m``, ``dock_heading_deg`` (the rear's pose in the dock frame) and their
+magnitudes ``dock_lateral_error_m``, ``dock_heading_error_deg`` (``episode_metrics``: ``artic evaluate``
+reports their means at the episodes' ends).
 
 ## Arguments
 ``gymnasium.make("ArticReverse-v0", vehicle="tractor-semitrailer", model="yaw-roll", render_mode=None,
@@ -99,7 +100,7 @@ def wall_contact(corners: np.ndarray, half_width: float, wall_length: float) -> 
 class ReverseTask(ArticTask):
     env_id = "ArticReverse-v0"
     route_capacity = 512
-    episode_metrics = ("dock_lateral_m", "dock_heading_deg")
+    episode_metrics = ("dock_lateral_error_m", "dock_heading_error_deg")
     failure_kinds = REVERSE_FAILURES[1:]
 
     def setup(self):
@@ -219,6 +220,8 @@ class ReverseTask(ArticTask):
         info["dock_x_m"] = pose[:, 0].copy()
         info["dock_lateral_m"] = pose[:, 1].copy()
         info["dock_heading_deg"] = np.degrees(pose[:, 2])
+        info["dock_lateral_error_m"] = np.abs(info["dock_lateral_m"])
+        info["dock_heading_error_deg"] = np.abs(info["dock_heading_deg"])
         return reward, terminated, success
 
     def draw_scene(self, ax, i: int) -> None:
