@@ -7,6 +7,11 @@ regularised at low speed (``v_low``) so that a locked wheel at standstill has fi
 
 where (u_w, v_w) is the contact-point velocity in the wheel frame (x along the wheel, y left).
 
+Reversing needs nothing special: the denominator is a magnitude, never a signed speed clamped from below,
+so (u_w, v_w, omega) -> (-u_w, v_w, -omega) gives (-sigma_x, sigma_y) and the forces (-F_x, F_y): a braked
+wheel rolling backwards pushes forward, the lateral force opposes the lateral sliding in either direction
+of travel (tests/test_reverse.py checks this and the mirrored wheel-spin update).
+
 ``brush`` (default): the combined-slip brush model in Dugoff's form, which is Fancher's model of
 seed 001 (eqs 24-27) with a single adhesion fraction taken from the resultant slip, so the force
 stays on the friction circle:
