@@ -217,7 +217,7 @@ def test_reverse_env_starts_at_the_sampled_pose_at_rest_inside_the_bay():
     import gymnasium as gym
     import artic_env  # noqa: F401
     from artic_env.envs.reverse import unit_corners, wall_contact
-    env = gym.make_vec("ArticReverse-v0", num_envs=64)
+    env = gym.make_vec("ArticReverse-v0", num_envs=64, autoreset_mode="same_step")
     obs, info = env.reset(seed=777)
     task = env.task
     c = task.cfg
@@ -259,7 +259,7 @@ def test_reverse_env_success_means_the_pose_tolerance_and_failures_are_named():
     import gymnasium as gym
     import artic_env  # noqa: F401
     from artic_env.control.stability import make_controller
-    env = gym.make_vec("ArticReverse-v0", num_envs=16)
+    env = gym.make_vec("ArticReverse-v0", num_envs=16, autoreset_mode="same_step")
     ctrl = make_controller("lqr", env)
     obs, _ = env.reset(seed=31)
     c = env.task.cfg
