@@ -4,6 +4,8 @@
 - ``artic simulate SCENARIO [--vehicle V] [--set K=V]... [--csv P] [--summary P] [--plot P]``;
 - ``artic describe VEHICLE [--json P] [--unladen] [--plot P]``: masses, static axle loads, wheelbases,
   couplings, rollover threshold estimates, a top-down drawing;
+- ``artic pbs VEHICLE [--load laden|unladen|both] [--trailer-steering unsteered|path-following] [--json P]
+  [--csv-dir D] [--report P.html] [--set K=V]``: the Performance-Based Standards report card (artic_env/pbs.py);
 - ``artic train ENV_ID [--algo ppo|sac] ...`` and ``artic evaluate ENV_ID --controller C ... [--set K=V]``.
 
 Bad input gives one line ``artic: error: ...`` naming the argument, and a non-zero exit status (2 for
@@ -186,6 +188,47 @@ def cmd_describe(args) -> int:
     return 0
 
 
+def cmd_pbs(args) -> int:
+    from . import pbs
+    from .scenarios import parse_set
+    from .vehicles import load_vehicle
+    over = parse_set(args.set or [])
+    check_output(args.json, "--json")
+    if args.report:
+        if Path(args.report).suffix.lower() not in (".html", ".htm"):
+            raise CliError(f"--report {args.report}: the report is an HTML page; give a .html file name")
+        check_output(args.report, "--report")
+    if args.csv_dir:
+        d = Path(args.csv_dir)
+        if d.exists() and not d.is_dir():
+            raise CliError(f"--csv-dir {args.csv_dir}: is a file; give a folder")
+        check_output(str(d / "low-speed-turn.csv"), "--csv-dir")
+    cfg = pbs.apply_set(pbs.load_scheme(args.scheme), over)  # bad --set keys fail before the run
+    pbs.make_steering(args.trailer_steering)
+    v = load_vehicle(args.vehicle)
+    result, runs = pbs.assess(v, args.load, args.trailer_steering, args.scheme, over, progress=not args.quiet,
+                              keep_runs=True)
+    print(pbs.format_card(result))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(_jsonable(result), f, indent=2)
+    if args.csv_dir:
+        from .scenarios import write_csv
+        for run in runs:
+            for k, load in enumerate(run.loads):
+                suffix = "" if k == 0 else f"-{load}"
+                write_csv(run.columns[load], Path(args.csv_dir) / f"{run.name}{suffix}.csv")
+    if args.report:
+        _use_agg()
+        pbs.write_report(result, runs, args.report, cfg)
+    failed = [r.name for r in runs if r.extra.get("error")]
+    if failed:
+        print(f"artic: error: the {', '.join(failed)} run(s) stopped on a non-finite state; their measures use the "
+              "rows before it", file=sys.stderr)
+        return 1
+    return 0
+
+
 def cmd_train(args) -> int:
     _check_env_id(args.env_id)
     try:
@@ -266,6 +309,19 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--unladen", action="store_true", help="the units with unladen data without their payload")
     p.add_argument("--plot", help="write a top-down drawing (.png, .pdf, .svg, ...) here")
     p.set_defaults(func=cmd_describe)
+    p = sub.add_parser("pbs", parents=[dbg], help="Performance-Based Standards report card of a vehicle and a "
+                       "trailer-steering controller")
+    p.add_argument("vehicle", help="vehicle name (artic list) or YAML path")
+    p.add_argument("--load", choices=("laden", "unladen", "both"), default="both")
+    p.add_argument("--trailer-steering", default="unsteered", help="unsteered or path-following")
+    p.add_argument("--scheme", default="au-pbs", help="au-pbs (configs/pbs/au-pbs.yaml) or a scheme YAML path")
+    p.add_argument("--json", help="write the card as JSON here")
+    p.add_argument("--csv-dir", help="write every manoeuvre's time history here (CSV of artic simulate)")
+    p.add_argument("--report", help="write an HTML report (card and figures) here")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scheme value by dotted key, e.g. manoeuvres.lane_change.speed_kmh=80")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_pbs)
     p = sub.add_parser("train", parents=[dbg], help="train PPO or SAC (stable-baselines3) on an environment")
     p.add_argument("env_id")
     p.add_argument("--algo", choices=("ppo", "sac"), default="ppo")

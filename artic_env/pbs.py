@@ -810,3 +810,146 @@ def assess(vehicle: str | Vehicle, load: str = "both", trailer_steering: str = "
             bar.close()
     c = card(v, load, steering, measures, cfg)
     return (c, runs) if keep_runs else c
+
+
+# ---------------------------------------------------------------------------------------------
+# Text card and HTML report
+# ---------------------------------------------------------------------------------------------
+def _cells(entry: dict, loads: list[str], both: bool):
+    out = []
+    for ld in loads:
+        v = entry["value"][ld] if both else entry["value"]
+        lv = entry["level"][ld] if both else entry["level"]
+        out.append(("-" if v is None else f"{v:.3g}", lv or "-"))
+    return out
+
+
+def _limit_text(entry: dict, loads: list[str], both: bool) -> str:
+    lim = entry["limits"][loads[0]] if both else entry["limits"]
+    if lim is None:
+        return "-"
+    vals = [lim[L] for L in LEVELS]
+    sym = "<=" if entry["sense"] == "max" else ">="
+    if len(set(round(x, 6) for x in vals)) == 1:
+        return f"{sym} {vals[0]:.3g}"
+    return f"{sym} " + "/".join(f"{x:.3g}" for x in vals)
+
+
+def format_card(c: dict) -> str:
+    """The card as a text table (one row per measure, one value and level column per load case)."""
+    both = c["load"] == "both"
+    loads = ["laden", "unladen"] if both else [c["load"]]
+    head = f"{'measure':36s} {'unit':5s} " + " ".join(f"{ld:>9s} {'level':>5s}" for ld in loads) + "  limit L1/L2/L3/L4"
+    lines = [f"PBS card ({c.get('scheme')}): {c['vehicle']}, {c['load']}, trailer steering {c['trailer_steering']}",
+             head]
+    for name, e in c["measures"].items():
+        cells = " ".join(f"{v:>9s} {lv:>5s}" for v, lv in _cells(e, loads, both))
+        lines.append(f"{name:36s} {e['unit']:5s} {cells}  {_limit_text(e, loads, both)}")
+    lines.append(f"overall level: {c['level']} (the lowest reached over the assessed measures)")
+    return "\n".join(lines)
+
+
+def _png(fig) -> str:
+    import base64
+    import io
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def report_figures(runs: list[Run], cfg: dict) -> dict[str, str]:
+    """Base64 PNGs: swept path of the low-speed turn, lane-change lateral accelerations and off-tracking, pulse
+    steer yaw-rate decay."""
+    from matplotlib.figure import Figure
+    figs = {}
+    by = {r.name: r for r in runs}
+    r = by.get("low-speed-turn")
+    if r is not None:
+        fig = Figure(figsize=(6.5, 6.5))
+        ax = fig.subplots()
+        for k, load in enumerate(r.loads):
+            pts = r.extra[f"outline_{load}"]
+            ax.plot(pts[:, :, 0], pts[:, :, 1], color=f"C{k}", lw=0.4, alpha=0.5)
+            ax.plot([], [], color=f"C{k}", label=f"{load}: body corners and tyre edges")
+        route = r.extra["route"]
+        ax.plot(route.xy[:, 0], route.xy[:, 1], "k--", lw=0.8, label="front axle centre route")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.legend(fontsize=7)
+        ax.set_title("low-speed turn: swept path")
+        fig.tight_layout()
+        figs["Swept path of the low-speed turn"] = _png(fig)
+    r = by.get("lane-change")
+    if r is not None:
+        fig = Figure(figsize=(9, 6))
+        a1, a2 = fig.subplots(2, 1, sharex=True)
+        for k, load in enumerate(r.loads):
+            c = r.columns[load]
+            tm = 0.5 * (c["t"][1:] + c["t"][:-1])
+            a1.plot(tm, r.extra[f"a_steer_{load}"] / G, color=f"C{k}", ls="--", label=f"steer axle ({load})")
+            a1.plot(tm, r.extra[f"a_rear_{load}"] / G, color=f"C{k}", label=f"rearmost roll-coupled unit ({load})")
+            last = [n for n in c if n.endswith("_y") and "_axle" in n][-1]
+            a2.plot(c["t"], c["unit0_axle0_y"], color=f"C{k}", ls="--", label=f"steer axle ({load})")
+            a2.plot(c["t"], c[last], color=f"C{k}", label=f"last axle ({load})")
+        a1.set_ylabel("lateral acceleration [g]")
+        a2.set_ylabel("lateral position [m]")
+        a2.set_xlabel("t [s]")
+        a1.legend(fontsize=7)
+        a2.legend(fontsize=7)
+        a1.set_title("single lane change")
+        fig.tight_layout()
+        figs["Lane change: lateral accelerations and off-tracking"] = _png(fig)
+    r = by.get("pulse-steer")
+    if r is not None:
+        fig = Figure(figsize=(9, 3.5))
+        ax = fig.subplots()
+        for k, load in enumerate(r.loads):
+            c = r.columns[load]
+            U = sum(1 for n in c if n.endswith("_yaw_rate"))
+            for i in range(U):
+                ax.plot(c["t"], np.degrees(c[f"unit{i}_yaw_rate"]), color=f"C{i}", ls="-" if k == 0 else ":",
+                        label=f"unit {i} ({load})")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("yaw rate [deg/s]")
+        ax.legend(fontsize=7, ncol=2)
+        ax.set_title("pulse steer: yaw-rate decay")
+        fig.tight_layout()
+        figs["Pulse steer: yaw-rate decay"] = _png(fig)
+    return figs
+
+
+def write_report(c: dict, runs: list[Run], path, cfg: dict) -> None:
+    """The HTML page: the card (value, limit, level, margin to level 1 per measure, load cases side by side)
+    and the figures, embedded as base64 PNGs."""
+    import html
+    both = c["load"] == "both"
+    loads = ["laden", "unladen"] if both else [c["load"]]
+    rows = []
+    for name, e in c["measures"].items():
+        tds = []
+        for ld in loads:
+            v = e["value"][ld] if both else e["value"]
+            lv = e["level"][ld] if both else e["level"]
+            mg = e["margin_L1"][ld] if both else e["margin_L1"]
+            colour = {"FAIL": "#f4c7c3", None: "#eee"}.get(lv, "#d9ead3")
+            tds.append(f"<td>{'-' if v is None else f'{v:.3g}'}</td><td style='background:{colour}'>{lv or '-'}</td>"
+                       f"<td>{'-' if mg is None else f'{mg:+.3g}'}</td>")
+        why = e.get("reason") or e.get("note", "")
+        rows.append(f"<tr><td><b>{html.escape(name)}</b></td><td>{html.escape(e['unit'])}</td>{''.join(tds)}"
+                    f"<td>{html.escape(_limit_text(e, loads, both))}</td><td><small>{html.escape(why)}</small></td></tr>")
+    head = "".join(f"<th>{ld}</th><th>level</th><th>margin to L1</th>" for ld in loads)
+    figs = report_figures(runs, cfg)
+    imgs = "".join(f"<h2>{html.escape(t)}</h2><img src='data:image/png;base64,{b}'/>" for t, b in figs.items())
+    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>PBS card: {html.escape(c['vehicle'])}</title>
+<style>body{{font-family:sans-serif;margin:2em}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;
+padding:3px 6px;text-align:left;vertical-align:top}}</style></head><body>
+<h1>PBS report card: {html.escape(c['vehicle'])}</h1>
+<p>Scheme {html.escape(str(c.get('scheme')))}; load {html.escape(c['load'])}; trailer steering
+{html.escape(c['trailer_steering'])}. <b>Overall level: {html.escape(c['level'])}</b> (the lowest level reached
+over the assessed measures). Limits and sources: configs/pbs/{html.escape(str(c.get('scheme')))}.yaml;
+definitions: artic_env/pbs.py. Model results, not a certified assessment.</p>
+<table><tr><th>measure</th><th>unit</th>{head}<th>limit L1/L2/L3/L4</th><th>manoeuvre, note</th></tr>
+{''.join(rows)}</table>{imgs}</body></html>"""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(page)
