@@ -196,9 +196,9 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
 
     The driver (``gains``) steers the prime mover's steer axles along the route and holds ``speed_kmh``;
     ``steer_override(t, delta) -> delta`` replaces or modifies its steer command (open-loop manoeuvres),
-    ``drive_override(t, state, params) -> (drive, brake)`` its speed control; ``stop(t, cols) -> bool``
+    ``drive_override(t, state, params) -> (drive, brake)`` its speed control; ``stop(t, cols, state) -> bool``
     ends the run early. Returns the CSV columns per load case (``scenarios.frame_columns`` plus ``s_m``,
-    ``lateral_error_m``, ``speed_kmh``)."""
+    ``lateral_error_m``, ``speed_kmh``); ``extra["fzqs"][load]`` the quasi-static wheel loads (T, A, 2)."""
     from .scenarios import frame_columns
     loads = list(cases)
     vehicles = [cases[k] for k in loads]
@@ -222,6 +222,7 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
     steer0 = [a for a in range(params.n_axles) if params.axle_unit[a] == 0 and params.axle_field("smax")[0, a] > 0]
     inputs = dyn.Inputs.zeros(params)
     rows: list[dict] = []
+    fzqs: list[np.ndarray] = []  # quasi-static wheel loads (N, A, 2) per sample (not in the CSV)
 
     def record(st, g):
         if params.n_units > 1:
@@ -233,6 +234,7 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
         cols["lateral_error_m"] = driver.last.lateral.copy() if driver.last is not None else np.zeros(N)
         cols["speed_kmh"] = st.vel[:, 0, 0] * 3.6
         rows.append(cols)
+        fzqs.append(st.tyre[..., dyn.T_FZQS].copy())
 
     n_steps = int(round(duration_s / dt))
     driver.steer(state)
@@ -257,7 +259,7 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
             record(state, geo)
             if progress is not None:
                 progress(1)
-            if stop is not None and stop(float(state.t[0]), rows[-1]):
+            if stop is not None and stop(float(state.t[0]), rows[-1], state):
                 break
     except dyn.NonFiniteStateError as e:  # the rows before it stay; the measures say the run failed
         error = e
@@ -265,6 +267,8 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
     keys = list(rows[0])
     for k, load in enumerate(loads):
         run.columns[load] = {c: np.array([r[c][k] for r in rows]) for c in keys}
+    q = np.stack(fzqs)
+    run.extra["fzqs"] = {load: q[:, k] for k, load in enumerate(loads)}
     run.extra["params"] = params
     run.extra["error"] = None if error is None else str(error)
     return run
@@ -429,15 +433,14 @@ def measure_rollover(cases, cfg, steering, progress=None) -> tuple[list[Measure]
 
     lift_ltr = float(m["lift_ltr"])
 
-    def group_ltr(cols, units):
-        """|right - left| / total load of the non-steer wheels of ``units`` (arrays or scalars)."""
-        ks = [(i, k) for a, (i, k, _) in enumerate(v0.axle_list) if i in units and nonsteer[a]]
-        left = sum(cols[f"unit{i}_axle{k}L_fz"] for i, k in ks)
-        right = sum(cols[f"unit{i}_axle{k}R_fz"] for i, k in ks)
-        return np.abs(right - left) / np.maximum(right + left, 1e-9)
+    def group_ltr(fz, units):
+        """|right - left| / total quasi-static load of the non-steer wheels of ``units``; fz (..., A, 2)."""
+        sel = np.array([axle_unit[a] in units and nonsteer[a] for a in range(len(nonsteer))])
+        left, right = fz[..., sel, 0].sum(axis=-1), fz[..., sel, 1].sum(axis=-1)
+        return np.abs(right - left) / np.maximum(right + left, 1e-9)  # beyond 1 once a side is "negative"
 
-    def stop(t, c):
-        return bool(np.all(group_ltr(c, grp) >= lift_ltr))
+    def stop(t, c, state):
+        return bool(np.all(group_ltr(state.tyre[..., dyn.T_FZQS], grp) >= lift_ltr))
 
     run = simulate("rollover", cases, route, float(m["speed_kmh"]), dur, cfg, steering, float(m["mu"]),
                    DriverGains(), steer_override=lambda t, d: np.full_like(d, rate * t), stop=stop,
@@ -447,9 +450,12 @@ def measure_rollover(cases, cfg, steering, progress=None) -> tuple[list[Measure]
     for k, (load, v) in enumerate(cases.items()):
         cols = run.columns[load]
         ay = np.abs(_group_ay(cols, params, rr)) / G
-        lift = np.nonzero(group_ltr(cols, grp) >= lift_ltr)[0]
-        if lift.size:
-            srt[load] = float(ay[lift[0]])
+        fq = run.extra["fzqs"][load]
+        ltr_g = group_ltr(fq, grp)
+        lift = np.nonzero(ltr_g >= lift_ltr)[0]
+        if lift.size:  # interpolated to the crossing
+            n = lift[0]
+            srt[load] = float(np.interp(lift_ltr, ltr_g[n - 1:n + 1], ay[n - 1:n + 1])) if n > 0 else float(ay[n])
         else:
             p1 = build_params(v)
             srt[load] = static_rollover_threshold(p1, grp)
@@ -457,10 +463,10 @@ def measure_rollover(cases, cfg, steering, progress=None) -> tuple[list[Measure]
                          "estimate of lane_change.static_rollover_threshold")
         pu = []
         for i in range(U):
-            li = np.nonzero(group_ltr(cols, [i]) >= lift_ltr)[0]
+            li = np.nonzero(group_ltr(fq, [i]) >= lift_ltr)[0]
             pu.append(float(abs(cols[f"unit{i}_ay"][li[0]]) / G) if li.size else None)
         per_unit[load] = pu
-        run.extra[f"ltr_{load}"] = group_ltr(cols, grp)
+        run.extra[f"ltr_{load}"] = ltr_g
         run.extra[f"ay_{load}"] = ay
     note = ("slowly increasing steady turn (ramp steer at %.0f km/h, %.1f deg/s), not a tilt table; rearmost "
             "roll-coupled unit %s; lift-off when the load transfer ratio of its non-steer wheels reaches %.2f; per "
@@ -519,10 +525,19 @@ def lane_change_accelerations(c: dict, params, rr: list[int], x_steer: float, dt
     return a_steer, a_rear
 
 
-def log_decrement_damping(signal: np.ndarray, min_fraction: float = 0.05) -> float | None:
-    """Damping ratio from the successive peaks of |signal| (alternating extrema): zeta = ln A /
-    sqrt(pi^2 + ln^2 A), A the mean ratio of successive peak magnitudes; peaks below ``min_fraction`` of the
-    first are ignored. ``None`` if fewer than two peaks."""
+def _zeta(A: float) -> float:
+    if A <= 1.0:
+        return 0.0
+    la = math.log(A)
+    return la / math.sqrt(math.pi ** 2 + la ** 2)
+
+
+def log_decrement_damping(signal: np.ndarray, min_fraction: float = 0.05) -> tuple[float | None, bool]:
+    """Damping ratio from the successive peaks of a decaying oscillation (alternating extrema of ``signal``):
+    zeta = ln A / sqrt(pi^2 + ln^2 A), A the mean ratio of successive peak magnitudes; peaks below
+    ``min_fraction`` of the first are ignored. Returns (zeta, lower_bound): when only the first peak is above
+    the fraction the decay is too fast to measure and zeta is the lower bound that a ratio of 1 / min_fraction
+    gives (lower_bound True); (None, False) without any peak."""
     x = np.asarray(signal, float)
     d = np.diff(x)
     idx = [k for k in range(1, len(x) - 1) if (d[k - 1] > 0 >= d[k]) or (d[k - 1] < 0 <= d[k])]
@@ -538,17 +553,12 @@ def log_decrement_damping(signal: np.ndarray, min_fraction: float = 0.05) -> flo
         peaks.append(x[k])
         last_sign = sg
     mags = np.abs(np.array(peaks))
+    if mags.size == 0:
+        return None, False
+    mags = mags[mags >= min_fraction * mags[0]]
     if mags.size < 2:
-        return None
-    first = mags[0]
-    mags = mags[mags >= min_fraction * first]
-    if mags.size < 2:
-        return None
-    A = float(np.mean(mags[:-1] / mags[1:]))
-    if A <= 1.0:
-        return 0.0
-    la = math.log(A)
-    return la / math.sqrt(math.pi ** 2 + la ** 2)
+        return _zeta(1.0 / min_fraction), True
+    return _zeta(float(np.mean(mags[:-1] / mags[1:]))), False
 
 
 def measure_yaw_damping(cases, cfg, steering, progress=None) -> tuple[list[Measure], Run]:
@@ -568,18 +578,23 @@ def measure_yaw_damping(cases, cfg, steering, progress=None) -> tuple[list[Measu
     run = simulate("pulse-steer", cases, route, float(m["speed_kmh"]), dur, cfg, steering, float(m["mu"]),
                    DriverGains(), steer_override=steer, progress=progress)
     v0 = next(iter(cases.values()))
-    zeta, per = {}, {}
+    zeta, per, bounds = {}, {}, []
     for load in cases:
         c = run.columns[load]
         after = c["t"] >= t0 + tp
-        zs = [log_decrement_damping(c[f"unit{i}_yaw_rate"][after], float(m["min_peak_fraction"]))
-              for i in range(v0.n_units)]
-        per[load] = zs
-        ok = [z for z in zs if z is not None]
-        zeta[load] = min(ok) if ok else None
-    return [Measure("yaw_damping_ratio", "-", zeta, "pulse steer %.0f km/h, %.1f deg for %.1f s; yaw-rate peaks, "
-                    "the lowest over the units" % (float(m["speed_kmh"]), float(m["pulse_deg"]), tp),
-                    per_unit=per)], run
+        res = [log_decrement_damping(c[f"unit{i}_yaw_rate"][after], float(m["min_peak_fraction"]))
+               for i in range(v0.n_units)]
+        per[load] = [z for z, _ in res]
+        ok = [(z, b) for z, b in res if z is not None]
+        zeta[load] = min(z for z, _ in ok) if ok else None
+        if ok and min(ok)[1]:
+            bounds.append(load)
+    note = ("pulse steer %.0f km/h, %.1f deg for %.1f s; peaks of each unit's yaw rate after the pulse, the lowest "
+            "over the units" % (float(m["speed_kmh"]), float(m["pulse_deg"]), tp))
+    if bounds:
+        note += (f"; {', '.join(bounds)}: a lower bound (no second peak above {float(m['min_peak_fraction']):.0%} of "
+                 "the first: the decay is faster than the measure resolves)")
+    return [Measure("yaw_damping_ratio", "-", zeta, note, per_unit=per)], run
 
 
 def measure_steady_offtracking(cases, cfg, steering, progress=None) -> tuple[list[Measure], Run]:
@@ -676,7 +691,7 @@ def measure_powertrain(cases, cfg, steering, progress=None) -> tuple[list[Measur
 
     run = simulate("acceleration", cases, route, 0.0, float(m["acceleration_max_s"]), cfg, steering, mu,
                    DriverGains(), drive_override=full, initial_speed_kmh=0.1,
-                   stop=lambda t, c: bool(np.all(c["s_m"] >= dist)), progress=progress)
+                   stop=lambda t, c, st: bool(np.all(c["s_m"] >= dist)), progress=progress)
     acc = {}
     for load in cases:
         c = run.columns[load]
