@@ -16,11 +16,13 @@ Definitions (the standard's, as far as the model allows; what differs is said):
   line on the approach, the largest over the units. *Steer-tyre friction demand*: the largest resultant
   horizontal force of the prime mover's steer tyres over mu times their load, in %.
 - **Static rollover threshold** (``rollover``): a slowly increasing steady turn (ramp steer at constant
-  speed), not a tilt table: the lateral acceleration (g) of the rearmost roll-coupled unit (its units' CG
-  accelerations weighted by sprung mass x CG height) when all its wheels of one side, steer axles excluded,
-  have lifted. Per unit likewise. If the tyres saturate before any lift-off the run cannot show the threshold:
-  the data-based estimate of :func:`artic_env.envs.lane_change.static_rollover_threshold` is reported instead,
-  with a note.
+  speed), not a tilt table: for each roll-coupled unit (:func:`roll_coupled_groups`) the lateral acceleration
+  (g) of its trailers (CG accelerations weighted by sprung mass x CG height) when its non-steer wheels'
+  load transfer ratio, from the quasi-static loads, reaches ``lift_ltr`` (0.98: all wheels of one side lifted
+  but for a few % the model's load sharing leaves on a tri-axle's front axle). The card's value is the lowest
+  over the roll-coupled units; the rearmost one's sets the RA limit. If the tyres saturate before a unit lifts,
+  the run cannot show its threshold: the data-based estimate of
+  :func:`artic_env.envs.lane_change.static_rollover_threshold` is used instead, with a note.
 - **Rearward amplification, HSTO** (``lane-change``): the PBS single lane change of ArticLaneChange-v0 (its
   route :func:`~artic_env.envs.lane_change.pbs_lane_change_route` and rearmost roll-coupled units): peak
   |a_y| of the rearmost roll-coupled unit over the steer axle's (the tractor's CG a_y plus x_steer times yaw
@@ -77,6 +79,7 @@ class Measure:
     note: str = ""
     reason: str | None = None
     per_unit: dict | None = None  # load -> list (per unit), where the measure has one
+    extra: dict | None = None  # further results by name (load -> value), copied into the card
 
 
 @dataclass
@@ -360,6 +363,7 @@ def measure_low_speed(cases, cfg, steering, progress=None) -> tuple[list[Measure
     run = simulate("low-speed-turn", cases, route, float(m["speed_kmh"]), dur, cfg, steering, float(m["mu"]),
                    _gains(m.get("driver")), progress=progress)
     run.extra["route"] = route
+    run.extra["length_m"] = _length(v0)
     lssp, fs, ts, fd, ts_units = {}, {}, {}, {}, {}
     steer_axles = [g for g, (i, _, a) in enumerate(v0.axle_list) if i == 0 and a.steerable]
     for load, v in cases.items():
@@ -428,9 +432,7 @@ def measure_rollover(cases, cfg, steering, progress=None) -> tuple[list[Measure]
     U = probe.n_units
     axle_unit = probe.axle_unit
     nonsteer = np.array([probe.axle_field("smax")[0, a] == 0 or axle_unit[a] > 0 for a in range(probe.n_axles)])
-    rr = rearmost_units(probe)
-    grp = ([0] if rr[0] == 1 and probe.coupling_field("kroll")[0, 0] > 0 else []) + rr
-
+    groups = roll_coupled_groups(probe)
     lift_ltr = float(m["lift_ltr"])
 
     def group_ltr(fz, units):
@@ -440,41 +442,61 @@ def measure_rollover(cases, cfg, steering, progress=None) -> tuple[list[Measure]
         return np.abs(right - left) / np.maximum(right + left, 1e-9)  # beyond 1 once a side is "negative"
 
     def stop(t, c, state):
-        return bool(np.all(group_ltr(state.tyre[..., dyn.T_FZQS], grp) >= lift_ltr))
+        fz = state.tyre[..., dyn.T_FZQS]
+        return all(bool(np.all(group_ltr(fz, g) >= lift_ltr)) for g in groups)
 
     run = simulate("rollover", cases, route, float(m["speed_kmh"]), dur, cfg, steering, float(m["mu"]),
                    DriverGains(), steer_override=lambda t, d: np.full_like(d, rate * t), stop=stop,
                    progress=progress)
     params = run.extra["params"]
-    srt, per_unit, notes = {}, {}, []
+    srt, srt_rrcu, per_group, per_unit, notes = {}, {}, {}, {}, []
     for k, (load, v) in enumerate(cases.items()):
         cols = run.columns[load]
-        ay = np.abs(_group_ay(cols, params, rr)) / G
         fq = run.extra["fzqs"][load]
-        ltr_g = group_ltr(fq, grp)
-        lift = np.nonzero(ltr_g >= lift_ltr)[0]
-        if lift.size:  # interpolated to the crossing
-            n = lift[0]
-            srt[load] = float(np.interp(lift_ltr, ltr_g[n - 1:n + 1], ay[n - 1:n + 1])) if n > 0 else float(ay[n])
-        else:
-            p1 = build_params(v)
-            srt[load] = static_rollover_threshold(p1, grp)
-            notes.append(f"{load}: no lift-off before the tyres saturated (max {ay.max():.2f} g): the data-based "
-                         "estimate of lane_change.static_rollover_threshold")
+        vals = []
+        for g in groups:
+            body = [i for i in g if i > 0] or g  # a semitrailer group's a_y: its trailers' (the prime mover steers)
+            ay = np.abs(_group_ay(cols, params, body)) / G
+            ltr_g = group_ltr(fq, g)
+            lift = np.nonzero(ltr_g >= lift_ltr)[0]
+            if lift.size:  # interpolated to the crossing
+                n = lift[0]
+                vals.append(float(np.interp(lift_ltr, ltr_g[n - 1:n + 1], ay[n - 1:n + 1])) if n > 0 else float(ay[n]))
+            else:
+                vals.append(static_rollover_threshold(build_params(v), g))
+                notes.append(f"{load}, {'+'.join(v.units[i].name for i in g)}: no lift-off before the tyres saturated "
+                             f"(max {ay.max():.2f} g): the data-based estimate of lane_change.static_rollover_threshold")
+            run.extra[f"ltr_{load}_{'-'.join(map(str, g))}"] = ltr_g
+        per_group[load] = vals
+        srt[load] = min(vals)
+        srt_rrcu[load] = vals[-1]
         pu = []
         for i in range(U):
             li = np.nonzero(group_ltr(fq, [i]) >= lift_ltr)[0]
             pu.append(float(abs(cols[f"unit{i}_ay"][li[0]]) / G) if li.size else None)
         per_unit[load] = pu
-        run.extra[f"ltr_{load}"] = ltr_g
-        run.extra[f"ay_{load}"] = ay
-    note = ("slowly increasing steady turn (ramp steer at %.0f km/h, %.1f deg/s), not a tilt table; rearmost "
-            "roll-coupled unit %s; lift-off when the load transfer ratio of its non-steer wheels reaches %.2f; per "
-            "unit: its own wheels, null if they did not lift" % (float(m["speed_kmh"]), float(m["steer_rate_deg_s"]),
-                                                                 "+".join(v0.units[i].name for i in grp), lift_ltr))
+    names = ", ".join("+".join(v0.units[i].name for i in g) for g in groups)
+    note = ("slowly increasing steady turn (ramp steer at %.0f km/h, %.1f deg/s), not a tilt table; the lowest over "
+            "the roll-coupled units (%s; the last is the rearmost, whose SRT sets the RA limit); lift-off when the load "
+            "transfer ratio of a unit's non-steer wheels reaches %.2f; per unit: its own wheels alone, null if they "
+            "did not lift" % (float(m["speed_kmh"]), float(m["steer_rate_deg_s"]), names, lift_ltr))
     if notes:
         note += "; " + "; ".join(notes)
-    return [Measure("static_rollover_threshold_g", "g", srt, note, per_unit=per_unit)], run
+    return [Measure("static_rollover_threshold_g", "g", srt, note, per_unit=per_unit,
+                    extra={"rearmost_roll_coupled_unit_g": srt_rrcu, "per_roll_coupled_unit_g": per_group})], run
+
+
+def roll_coupled_groups(params) -> list[list[int]]:
+    """The roll-coupled units, front to rear: units joined by roll-stiff couplings (fifth wheels, B-links) form
+    one (a semitrailer with its prime mover or dolly); the last is the rearmost roll-coupled unit (with the prime
+    mover, for a tractor-semitrailer)."""
+    groups = [[0]]
+    for j in range(params.n_couplings):
+        if params.coupling_field("kroll")[0, j] > 0:
+            groups[-1].append(j + 1)
+        else:
+            groups.append([j + 1])
+    return groups
 
 
 def measure_lane_change(cases, cfg, steering, progress=None) -> tuple[list[Measure], Run]:
@@ -765,7 +787,8 @@ def card(vehicle: Vehicle, load: str, steering: Steering, measures: list[Measure
     "limits", "level", ...}}, "level"}``; with ``load == "both"`` each measure's value, limits and level are
     mappings by load case and ``level`` is the lower of the two."""
     loads = list(measures[0].value) if measures else []
-    srt = next((mm.value for mm in measures if mm.name == "static_rollover_threshold_g"), {})
+    srt_m = next((mm for mm in measures if mm.name == "static_rollover_threshold_g"), None)
+    srt = {} if srt_m is None else (srt_m.extra or {}).get("rearmost_roll_coupled_unit_g", srt_m.value)
     out = {}
     all_levels = []
     for mm in measures:
@@ -774,7 +797,8 @@ def card(vehicle: Vehicle, load: str, steering: Steering, measures: list[Measure
         vals, lims, lvls, margins = {}, {}, {}, {}
         for ld in loads:
             v = round_value(mm.name, mm.value.get(ld), cfg)
-            lim = limits_for(mm.name, cfg, srt.get(ld))
+            srt_ld = round_value("static_rollover_threshold_g", srt.get(ld), cfg)  # the SRT as reported
+            lim = limits_for(mm.name, cfg, srt_ld)
             lv = level_of(v, lim, spec["sense"])
             vals[ld], lims[ld], lvls[ld] = v, lim, lv
             all_levels.append(lv)
@@ -787,6 +811,8 @@ def card(vehicle: Vehicle, load: str, steering: Steering, measures: list[Measure
             entry["reason"] = mm.reason
         if mm.per_unit:
             entry["per_unit"] = mm.per_unit if load == "both" else mm.per_unit[loads[0]]
+        for k, val in (mm.extra or {}).items():
+            entry[k] = val if load == "both" else val[loads[0]]
         if load == "both":
             entry.update(value=vals, limits=lims, level=lvls, margin_L1=margins)
         else:
@@ -888,6 +914,12 @@ def report_figures(runs: list[Run], cfg: dict) -> dict[str, str]:
             ax.plot([], [], color=f"C{k}", label=f"{load}: body corners and tyre edges")
         route = r.extra["route"]
         ax.plot(route.xy[:, 0], route.xy[:, 1], "k--", lw=0.8, label="front axle centre route")
+        # frame: the turn, one vehicle length of approach and of exit
+        v_len = float(r.extra.get("length_m", 20.0))
+        ss = np.linspace(-v_len, route.segment_start_s[2] + v_len, 200)
+        box = route.at(ss)[0]
+        ax.set_xlim(box[:, 0].min() - 4.0, box[:, 0].max() + 4.0)
+        ax.set_ylim(box[:, 1].min() - 4.0, box[:, 1].max() + 4.0)
         ax.set_aspect("equal")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")

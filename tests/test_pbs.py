@@ -233,3 +233,34 @@ def test_cli_errors_before_the_run(tmp_path, capsys):
     assert "--trailer-steering" in capsys.readouterr().err
     assert main(["pbs", "tractor-semitrailer", "--set", "nope=1"]) == 2
     assert "nope" in capsys.readouterr().err
+
+
+def test_cli_card_json_csv_and_report(tmp_path, capsys):
+    out = tmp_path / "card.json"
+    rc = main(["pbs", "tractor-semitrailer", "--load", "laden", "--quiet", "--json", str(out), "--csv-dir",
+               str(tmp_path / "csv"), "--report", str(tmp_path / "r.html")])
+    assert rc == 0
+    c = json.loads(out.read_text())
+    assert set(c) >= {"vehicle", "load", "trailer_steering", "measures", "level"}
+    assert c["load"] == "laden" and c["trailer_steering"] == "unsteered"
+    for name in ("low_speed_swept_path_m", "frontal_swing_m", "tail_swing_m", "steer_tyre_friction_demand_pct",
+                 "static_rollover_threshold_g", "rearward_amplification", "high_speed_transient_offtracking_m",
+                 "yaw_damping_ratio", "high_speed_steady_offtracking_m", "tracking_ability_m", "startability_pct",
+                 "gradeability_pct", "acceleration_capability_s"):
+        e = c["measures"][name]
+        assert set(e) >= {"value", "unit", "limits", "level"}
+    ra = c["measures"]["rearward_amplification"]
+    srt = c["measures"]["static_rollover_threshold_g"]
+    assert srt["value"] == min(srt["per_roll_coupled_unit_g"]) - (min(srt["per_roll_coupled_unit_g"]) % 0.01) \
+        or srt["value"] == pytest.approx(math.floor(min(srt["per_roll_coupled_unit_g"]) * 100) / 100)
+    rrcu = math.floor(srt["rearmost_roll_coupled_unit_g"] * 100) / 100  # PBS rounds the SRT down to 0.01 g
+    assert ra["limits"]["L1"] == pytest.approx(5.7 * rrcu)
+    assert c["measures"]["gradeability_speed_kmh"]["value"] is None and "reason" in c["measures"]["gradeability_speed_kmh"]
+    levels = [e["level"] for e in c["measures"].values() if e["level"] is not None]
+    assert c["level"] == pbs.overall_level(levels)
+    for f in ("low-speed-turn", "lane-change", "pulse-steer", "steady-turn", "rollover", "straight"):
+        head = (tmp_path / "csv" / f"{f}.csv").read_text().splitlines()[0].split(",")
+        assert head[0] == "t" and "unit1_ay" in head
+    page = (tmp_path / "r.html").read_text()
+    assert page.count("data:image/png;base64,") == 3 and "rearward_amplification" in page
+    assert "overall level" in capsys.readouterr().out
