@@ -4,7 +4,7 @@
 - ``artic simulate SCENARIO [--vehicle V] [--set K=V]... [--csv P] [--summary P] [--plot P]``;
 - ``artic describe VEHICLE [--json P] [--unladen] [--plot P]``: masses, static axle loads, wheelbases,
   couplings, rollover threshold estimates, a top-down drawing;
-- ``artic pbs VEHICLE [--load laden|unladen|both] [--trailer-steering unsteered|path-following] [--json P]
+- ``artic pbs VEHICLE [--load laden|unladen|both] [--trailer-steering unsteered|path-following|MODEL] [--json P]
   [--csv-dir D] [--report P.html] [--set K=V]``: the Performance-Based Standards report card (artic_env/pbs.py);
 - ``artic train ENV_ID [--algo ppo|sac] ...`` and ``artic evaluate ENV_ID --controller C ... [--set K=V]``.
 
@@ -313,7 +313,9 @@ def _parser() -> argparse.ArgumentParser:
                        "trailer-steering controller")
     p.add_argument("vehicle", help="vehicle name (artic list) or YAML path")
     p.add_argument("--load", choices=("laden", "unladen", "both"), default="both")
-    p.add_argument("--trailer-steering", default="unsteered", help="unsteered or path-following")
+    p.add_argument("--trailer-steering", default="unsteered",
+                   help="unsteered, path-following, a shipped model id (artic list) or a model .zip trained on "
+                        "ArticTrailerSteer-v0 or ArticLaneChange-v0")
     p.add_argument("--scheme", default="au-pbs", help="au-pbs (configs/pbs/au-pbs.yaml) or a scheme YAML path")
     p.add_argument("--json", help="write the card as JSON here")
     p.add_argument("--csv-dir", help="write every manoeuvre's time history here (CSV of artic simulate)")

@@ -168,27 +168,108 @@ def _gains(d: dict | None) -> DriverGains:
 
 
 class Steering:
-    """The trailer-steering controller of a card: ``unsteered``, ``path-following`` or a policy (a callable
-    ``(state, trail, params) -> (N, A)`` commands; see :func:`make_steering`)."""
+    """The trailer-steering controller of a card: ``unsteered``, ``path-following`` or a trained policy
+    (``factory(params, driver) -> law``; see :func:`make_steering`). ``make(params, driver)`` gives the law
+    ``(state, trail) -> (N, A)`` road-wheel commands for one manoeuvre."""
 
     def __init__(self, name: str, factory: Callable | None = None):
         self.name = name
         self.factory = factory
 
-    def make(self, params, route=None, speed=None):
+    def make(self, params, driver):
         if self.factory is not None:
-            return self.factory(params, route, speed)
+            return self.factory(params, driver)
         law = make_trailer_steering(self.name, params)
         return lambda state, trail: law(state, trail)
+
+
+# environments whose trained policies can steer the trailers in the PBS manoeuvres: their observation is built
+# by the environment's own ``observe`` from the manoeuvre's state, trail, driver and route
+POLICY_ENVS = ("ArticTrailerSteer-v0", "ArticLaneChange-v0")
+
+
+def _policy_env_id(path: Path) -> str:
+    """The environment a model was trained on: the file name's prefix (``ENV_ID_algo.zip``, as shipped) or
+    ``env_id`` in the run folder's ``config.yaml`` beside it (``artic train``)."""
+    from .envs import ENV_IDS
+    for e in ENV_IDS:
+        if path.name.startswith(e):
+            return e
+    for cand in (path.with_name(path.stem + "_config.yaml"), path.with_name("config.yaml")):
+        if cand.is_file():
+            from ._yaml import load
+            try:
+                env_id = (load(cand.read_text()) or {}).get("env_id")
+            except Exception:  # noqa: BLE001 - an unreadable config does not name the env
+                env_id = None
+            if env_id:
+                return str(env_id)
+    raise PbsError(f"--trailer-steering {path}: cannot tell which environment the model was trained on (a file "
+                   f"name starting with {' or '.join(POLICY_ENVS)}, or env_id in a config.yaml beside it)")
+
+
+def policy_steering(spec: str) -> Steering:
+    """A trained policy (a model .zip path or a shipped model id) as the trailer-steering law: at every step the
+    observation of the environment it was trained on is built by that environment's ``observe`` from the
+    manoeuvre's state, fifth-wheel trail, driver and route; its action (each steerable trailer axle's angle
+    over its limit) is applied as in the environment."""
+    try:
+        from artic_agents.evaluate import LearnedPolicy, model_path
+    except ImportError as e:  # pragma: no cover - artic_agents not importable
+        raise PbsError(f"--trailer-steering {spec}: a model needs artic_agents ({e})") from None
+    path = model_path(spec)
+    if path is None or not Path(path).is_file():
+        raise PbsError(f"--trailer-steering {spec}: no such model file or shipped model")
+    path = Path(path)
+    env_id = _policy_env_id(path)
+    if env_id not in POLICY_ENVS:
+        raise PbsError(f"--trailer-steering {spec}: trained on {env_id}; artic pbs steers trailers with models of "
+                       f"{', '.join(POLICY_ENVS)}")
+    cache: dict = {}
+
+    def factory(params, driver):
+        from types import SimpleNamespace
+        from .envs import lane_change, trailer_steer
+        task_cls, vec_cls = {"ArticTrailerSteer-v0": (trailer_steer.TrailerSteerTask,
+                                                      trailer_steer.ArticTrailerSteerVectorEnv),
+                             "ArticLaneChange-v0": (lane_change.LaneChangeTask,
+                                                    lane_change.ArticLaneChangeVectorEnv)}[env_id]
+        key = params.vehicle.name
+        if key not in cache:
+            env = vec_cls(num_envs=1, vehicle=params.vehicle)  # spaces and vehicle checks of the environment
+            try:
+                cache[key] = LearnedPolicy(path, env)
+            finally:
+                env.close()
+        policy = cache[key]
+        N, A = params.n_envs, params.n_axles
+        axles = [a for a in range(A) if params.axle_unit[a] >= 1 and params.axle_field("smax")[0, a] > 0]
+        limits = params.axle_field("smax")[:, axles]
+        proxy = SimpleNamespace(N=N, U=params.n_units, A=A, C=params.n_couplings, params=params,
+                                trailer_steer_axles=axles, limits=limits, driver=driver, routes=driver.route,
+                                _reset_flags=np.ones(N, bool), state=None, geo=None, trail=None)
+
+        def law(state, trail):
+            proxy.state, proxy.geo, proxy.trail = state, dyn.geometry(state, params), trail
+            obs = task_cls.observe(proxy)
+            proxy._reset_flags[:] = False
+            act = np.clip(np.asarray(policy(obs), float).reshape(N, len(axles)), -1.0, 1.0)
+            cmd = np.zeros((N, A))
+            cmd[:, axles] = act * limits
+            return cmd
+        return law
+
+    return Steering(path.name, factory)
 
 
 def make_steering(spec: str) -> Steering:
     if spec in ("unsteered", "path-following"):
         return Steering(spec)
-    if str(spec).endswith(".zip"):
-        raise PbsError(f"--trailer-steering {spec}: model policies are not supported by artic pbs yet "
-                       "(unsteered or path-following)")
-    raise PbsError(f"--trailer-steering: unsteered, path-following or a MODEL.zip, got {spec!r}")
+    from .envs import ENV_IDS
+    if str(spec).endswith(".zip") or str(spec).startswith(tuple(ENV_IDS)):
+        return policy_steering(spec)
+    raise PbsError(f"--trailer-steering: unsteered, path-following, a shipped model id (artic list) or a MODEL.zip, "
+                   f"got {spec!r}")
 
 
 def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: float, duration_s: float, cfg: dict,
@@ -217,7 +298,7 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
     state = dyn.initial_state(params, speed=u0, yaw=float(h0), x=start[0], y=start[1])
     driver = Driver(route, params, gains)
     driver.reset(state)
-    law = steering.make(params, route, u)
+    law = steering.make(params, driver)
     trail = PathHistory(N, ds=0.2, max_points=4096)
     geo = dyn.geometry(state, params)
     lead = (lambda g: g["hitch"][:, 0]) if params.n_couplings else (lambda g: g["cg"][:, 0])

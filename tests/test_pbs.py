@@ -264,3 +264,24 @@ def test_cli_card_json_csv_and_report(tmp_path, capsys):
     page = (tmp_path / "r.html").read_text()
     assert page.count("data:image/png;base64,") == 3 and "rearward_amplification" in page
     assert "overall level" in capsys.readouterr().out
+
+
+def test_a_trained_policy_steers_the_trailer_in_the_manoeuvres():
+    """The shipped ArticTrailerSteer-v0 PPO model (tractor-semitrailer) as the trailer-steering law: its
+    observation comes from the environment's own observe(); in the low-speed turn it steers the trailer axles
+    (the commands reach the CSV columns) and keeps the trailer closer to the tractor's path than no steering."""
+    pytest.importorskip("stable_baselines3")
+    v = load_vehicle("tractor-semitrailer")
+    st = pbs.make_steering("ArticTrailerSteer-v0_ppo")
+    assert st.name == "ArticTrailerSteer-v0_ppo.zip"
+    ms, run = pbs.measure_low_speed({"laden": v}, _cfg(), st)
+    steer = np.abs(run.columns["laden"]["unit1_axle2_steer_deg"])
+    assert steer.max() > 2.0
+    ms0, _ = pbs.measure_low_speed({"laden": v}, _cfg(), UNSTEERED)
+    got = {m.name: m.value["laden"] for m in ms}
+    ref = {m.name: m.value["laden"] for m in ms0}
+    assert got["low_speed_swept_path_m"] < ref["low_speed_swept_path_m"] - 0.3
+    with pytest.raises(ValueError, match="observations of shape"):  # trained on another vehicle
+        pbs.measure_low_speed({"laden": load_vehicle("a-double")}, _cfg(), st)
+    with pytest.raises(pbs.PbsError, match="trained on ArticBrakeBend-v0|cannot tell"):
+        pbs.make_steering("ArticBrakeBend-v0_ppo")
