@@ -316,7 +316,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--trailer-steering", default="unsteered",
                    help="unsteered, path-following, a shipped model id (artic list) or a model .zip trained on "
                         "ArticTrailerSteer-v0 or ArticLaneChange-v0")
-    p.add_argument("--scheme", default="au-pbs", help="au-pbs (configs/pbs/au-pbs.yaml) or a scheme YAML path")
+    p.add_argument("--scheme", default="au-pbs", help="au-pbs (Australian PBS, levels 1-4), se-hct (Swedish HCT proposal) "
+                   "or a scheme YAML path (configs/pbs/)")
     p.add_argument("--json", help="write the card as JSON here")
     p.add_argument("--csv-dir", help="write every manoeuvre's time history here (CSV of artic simulate)")
     p.add_argument("--report", help="write an HTML report (card and figures) here")

@@ -60,7 +60,7 @@ from .roads import Route
 from .vehicles import Unladen, Vehicle, load_vehicle
 
 PBS_DIR = CONFIG_DIR / "pbs"
-SCHEMES = {"au-pbs": "au-pbs.yaml"}
+SCHEMES = {"au-pbs": "au-pbs.yaml", "se-hct": "se-hct.yaml"}
 LOADS = {"laden": 1.0, "unladen": 0.0}
 LEVELS = ("L1", "L2", "L3", "L4")
 
@@ -280,7 +280,7 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
 
     The driver (``gains``) steers the prime mover's steer axles along the route and holds ``speed_kmh``;
     ``steer_override(t, delta) -> delta`` replaces or modifies its steer command (open-loop manoeuvres),
-    ``drive_override(t, state, params) -> (drive, brake)`` its speed control; ``stop(t, cols, state) -> bool``
+    ``drive_override(t, state, params, driver) -> (drive, brake)`` its speed control; ``stop(t, cols, state) -> bool``
     ends the run early. Returns the CSV columns per load case (``scenarios.frame_columns`` plus ``s_m``,
     ``lateral_error_m``, ``speed_kmh``); ``extra["fzqs"][load]`` the quasi-static wheel loads (T, A, 2)."""
     from .scenarios import frame_columns
@@ -334,7 +334,7 @@ def simulate(name: str, cases: dict[str, Vehicle], route: Route, speed_kmh: floa
             for a in steer0:
                 inputs.steer[:, a] = delta
             if drive_override is not None:
-                inputs.drive[:], inputs.brake[:] = drive_override(t, state, params)
+                inputs.drive[:], inputs.brake[:] = drive_override(t, state, params, driver)
             else:
                 inputs.drive[:], inputs.brake[:] = driver.speed(state, u)
             state = dyn.step(state, inputs, params, dt, nsub)
@@ -593,7 +593,7 @@ def measure_lane_change(cases, cfg, steering, progress=None) -> tuple[list[Measu
                    _gains(m.get("driver")), progress=progress)
     params = run.extra["params"]
     rr = rearmost_units(params)
-    ra, hsto, peak = {}, {}, {}
+    ra, ra_yaw, hsto, peak = {}, {}, {}, {}
     dt = float(cfg["dt"])
     v0 = next(iter(cases.values()))
     x_steer = v0.units[0].axles[0].x_m
@@ -606,6 +606,7 @@ def measure_lane_change(cases, cfg, steering, progress=None) -> tuple[list[Measu
         y_last = np.sign(offset) * c[last]
         y_steer_final = np.sign(offset) * c["unit0_axle0_y"][-1]
         hsto[load] = max(float(np.max(y_last) - y_steer_final), 0.0)
+        ra_yaw[load] = float(np.max(np.abs(c[f"unit{v0.n_units - 1}_yaw_rate"])) / np.max(np.abs(c["unit0_yaw_rate"])))
         run.extra[f"a_steer_{load}"], run.extra[f"a_rear_{load}"] = a_steer, a_rear
     run.extra["route"] = route
     names = "+".join(v0.units[i].name for i in rr)
@@ -613,7 +614,10 @@ def measure_lane_change(cases, cfg, steering, progress=None) -> tuple[list[Measu
     return [Measure("rearward_amplification", "-", ra,
                     f"single lane change {float(m['speed_kmh']):.0f} km/h, {f} Hz; rearmost roll-coupled unit "
                     f"{names}; steer-axle peak {pk}"),
-            Measure("high_speed_transient_offtracking_m", "m", hsto, "last axle beyond the steer axle's final line")], run
+            Measure("high_speed_transient_offtracking_m", "m", hsto, "last axle beyond the steer axle's final line"),
+            Measure("rearward_amplification_yaw_rate", "-", ra_yaw,
+                    f"single lane change {float(m['speed_kmh']):.0f} km/h, {f} Hz; peak |yaw rate| of the last unit "
+                    f"over the tractor's; steer-axle peak {pk}")], run
 
 
 def lane_change_accelerations(c: dict, params, rr: list[int], x_steer: float, dt: float):
@@ -754,7 +758,7 @@ def measure_tracking(cases, cfg, steering, progress=None) -> tuple[list[Measure]
     run = simulate("straight", cases, route, float(m["speed_kmh"]), dur, cfg, steering, float(m["mu"]),
                    _gains(m.get("driver")), camber_rad=camber,
                    steer_override=lambda t, d: d + dist[min(int(round(t / dt)), len(dist) - 1)], progress=progress)
-    out = {}
+    out, dev = {}, {}
     for load, v in cases.items():
         c = run.columns[load]
         pts = outline_points(c, v, cfg)
@@ -762,7 +766,12 @@ def measure_tracking(cases, cfg, steering, progress=None) -> tuple[list[Measure]
         s, lat = route_frame(route, allp)
         win = c["s_m"] >= float(m["settle_m"])
         out[load] = float(lat[win].max() - lat[win].min()) if win.any() else None
-    return [Measure("tracking_ability_m", "m", out,
+        last = f"unit{v.n_units - 1}_axle{len(v.units[-1].axles) - 1}_y"
+        dev[load] = float(np.max(np.abs(c[last][win] - c["unit0_axle0_y"][win]))) if win.any() else None
+    return [Measure("tracking_deviation_m", "m", dev, f"{float(m['speed_kmh']):.0f} km/h, "
+                    f"{float(m['crossfall_pct']):.1f} % crossfall, mu {float(m['mu'])}: largest lateral offset of the "
+                    "last axle centre from the steer axle's"),
+            Measure("tracking_ability_m", "m", out,
                     f"{float(m['speed_kmh']):.0f} km/h, {float(m['crossfall_pct']):.0f} % crossfall, seeded steer "
                     f"disturbance {float(m['disturbance_steer_rms_deg'])} deg rms in place of the standard's road "
                     "profile; width swept by body and tyres")], run
@@ -789,7 +798,7 @@ def measure_powertrain(cases, cfg, steering, progress=None) -> tuple[list[Measur
     dist = float(m["acceleration_distance_m"])
     route = Route([{"straight": {"length_m": dist + 50.0}}], ds=1.0, lead_m=60.0)
 
-    def full(t, state, params):
+    def full(t, state, params, driver):
         return params.misc_field("maxdrive").copy(), np.zeros((params.n_envs, params.n_axles, 2))
 
     run = simulate("acceleration", cases, route, 0.0, float(m["acceleration_max_s"]), cfg, steering, mu,
@@ -810,8 +819,64 @@ def measure_powertrain(cases, cfg, steering, progress=None) -> tuple[list[Measur
     return ms, run
 
 
+def measure_brake_turn(cases, cfg, steering, progress=None) -> tuple[list[Measure], Run]:
+    """Braking stability in a turn (the Swedish proposal; the ArticBrakeBend-v0 kind of manoeuvre): at the start of
+    a curve of ``radius_m`` entered at ``speed_kmh`` the driver brakes to standstill (service brakes, load-
+    proportional distribution standing in for EBS/ABS, deceleration demand ``decel_g``) while steering along it;
+    the measure is the largest lateral deviation of any axle centre from the route until standstill."""
+    from .control.driver import service_brake
+    m = cfg["manoeuvres"]["brake_turn"]
+    u = float(m["speed_kmh"]) / 3.6
+    R = float(m["radius_m"])
+    appr = float(m["approach_m"])
+    route = Route([{"straight": {"length_m": appr}}, {"arc": {"radius_m": R, "angle_deg": 90.0}}], ds=0.5,
+                  lead_m=60.0, tail_m=100.0)
+    t_b = appr / u
+    decel = float(m["decel_g"]) * G
+    fz0 = {}
+
+    def brake(t, state, params, driver):
+        if t < t_b:
+            return driver.speed(state, u)
+        if "fz" not in fz0:
+            fz0["fz"] = static_loads_of(params)
+        return np.zeros(params.n_envs), service_brake(params, fz0["fz"], np.full(params.n_envs, decel))
+
+    run = simulate("brake-turn", cases, route, float(m["speed_kmh"]), t_b + 3.0 * u / decel, cfg, steering,
+                   float(m["mu"]), _gains(m.get("driver")), drive_override=brake,
+                   stop=lambda t, c, st: t > t_b and bool(np.all(c["speed_kmh"] < 1.0)), progress=progress)
+    out = {}
+    v0 = next(iter(cases.values()))
+    for load, v in cases.items():
+        c = run.columns[load]
+        pts = np.stack([np.stack([c[f"unit{i}_axle{k}_x"], c[f"unit{i}_axle{k}_y"]], -1) for i, k, _ in v.axle_list], 1)
+        _, lat = route_frame(route, pts)
+        out[load] = float(np.max(np.abs(lat[c["t"] >= t_b])))
+    return [Measure("braking_in_a_turn_deviation_m", "m", out,
+                    f"brake at {float(m['decel_g'])} g from {float(m['speed_kmh']):.0f} km/h entering a {R:.0f} m curve "
+                    f"on mu {float(m['mu'])}; largest lateral deviation of an axle centre from the route "
+                    f"({v0.n_axles} axles) until standstill")], run
+
+
+def static_loads_of(params) -> np.ndarray:
+    return dyn.static_loads(params)
+
+
+# each manoeuvre's function and the measures it gives; a scheme runs those whose measures it lists
+MEASURE_OUTPUTS = {
+    "measure_low_speed": ("low_speed_swept_path_m", "frontal_swing_m", "tail_swing_m", "steer_tyre_friction_demand_pct"),
+    "measure_rollover": ("static_rollover_threshold_g",),
+    "measure_lane_change": ("rearward_amplification", "high_speed_transient_offtracking_m",
+                            "rearward_amplification_yaw_rate"),
+    "measure_yaw_damping": ("yaw_damping_ratio",),
+    "measure_steady_offtracking": ("high_speed_steady_offtracking_m",),
+    "measure_tracking": ("tracking_ability_m", "tracking_deviation_m"),
+    "measure_powertrain": ("startability_pct", "gradeability_pct", "gradeability_speed_kmh", "acceleration_capability_s"),
+    "measure_brake_turn": ("braking_in_a_turn_deviation_m",),
+}
+
 MEASURE_FUNCTIONS = (measure_low_speed, measure_rollover, measure_lane_change, measure_yaw_damping,
-                     measure_steady_offtracking, measure_tracking, measure_powertrain)
+                     measure_steady_offtracking, measure_tracking, measure_powertrain, measure_brake_turn)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -883,7 +948,7 @@ def card(vehicle: Vehicle, load: str, steering: Steering, measures: list[Measure
             lv = level_of(v, lim, spec["sense"])
             vals[ld], lims[ld], lvls[ld] = v, lim, lv
             all_levels.append(lv)
-            if v is not None and lim is not None:
+            if v is not None and lim is not None and lim.get("L1") is not None:
                 l1 = lim["L1"]
                 margins[ld] = (l1 - v) if spec["sense"] == "max" else (v - l1)
             else:
@@ -911,18 +976,23 @@ def assess(vehicle: str | Vehicle, load: str = "both", trailer_steering: str = "
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     cases = load_cases(v, load, cfg)
     steering = make_steering(trailer_steering)
+    wanted = set(cfg["measures"])
+    unknown = wanted - {n for outs in MEASURE_OUTPUTS.values() for n in outs}
+    if unknown:
+        raise PbsError(f"scheme {scheme}: unknown measures {sorted(unknown)}")
+    fns = [fn for fn in MEASURE_FUNCTIONS if wanted & set(MEASURE_OUTPUTS[fn.__name__])]
     bar = None
     tick = None
     if progress:
         from tqdm import tqdm
-        bar = tqdm(total=len(MEASURE_FUNCTIONS), desc="pbs", unit="manoeuvre", leave=False)
+        bar = tqdm(total=len(fns), desc=cfg.get("scheme", "pbs"), unit="manoeuvre", leave=False)
     measures, runs = [], []
     try:
-        for fn in MEASURE_FUNCTIONS:
+        for fn in fns:
             if bar is not None:
                 bar.set_postfix_str(fn.__name__.replace("measure_", ""))
             ms, run = fn(cases, cfg, steering, progress=tick)
-            measures += ms
+            measures += [mm for mm in ms if mm.name in wanted]
             if run is not None:
                 runs.append(run)
             if bar is not None:
@@ -950,7 +1020,7 @@ def _limit_text(entry: dict, loads: list[str], both: bool) -> str:
     lim = entry["limits"][loads[0]] if both else entry["limits"]
     if lim is None:
         return "-"
-    vals = [lim[L] for L in LEVELS]
+    vals = [lim[L] for L in LEVELS if lim.get(L) is not None]
     sym = "<=" if entry["sense"] == "max" else ">="
     if len(set(round(x, 6) for x in vals)) == 1:
         return f"{sym} {vals[0]:.3g}"

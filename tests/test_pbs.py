@@ -285,3 +285,17 @@ def test_a_trained_policy_steers_the_trailer_in_the_manoeuvres():
         pbs.measure_low_speed({"laden": load_vehicle("a-double")}, _cfg(), st)
     with pytest.raises(pbs.PbsError, match="trained on ArticBrakeBend-v0|cannot tell"):
         pbs.make_steering("ArticBrakeBend-v0_ppo")
+
+
+def test_swedish_scheme_runs_its_own_measures():
+    """--scheme se-hct: yaw-rate RA, HSTO, tracking deviation and braking in a turn, one requirement each; a
+    tractor-semitrailer's last unit yaws about as much as the tractor (yaw-rate RA near 1), and on the 8.75 %
+    crossfall its trailer runs downhill of the tractor by less than the trailer's half track."""
+    c = pbs.assess("tractor-semitrailer", "laden", "unsteered", "se-hct")
+    m = c["measures"]
+    assert set(m) == {"rearward_amplification_yaw_rate", "high_speed_transient_offtracking_m",
+                      "tracking_deviation_m", "braking_in_a_turn_deviation_m"}
+    assert 0.7 < m["rearward_amplification_yaw_rate"]["value"] < 1.3
+    assert 0.0 < m["tracking_deviation_m"]["value"] < 1.0
+    assert m["braking_in_a_turn_deviation_m"]["limits"] == {"L1": 4.0}
+    assert c["level"] in ("L1", "FAIL")
