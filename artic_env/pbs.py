@@ -1,5 +1,9 @@
 """Performance-Based Standards report card: ``artic pbs VEHICLE``.
 
+Schemes: ``au-pbs`` (Australian PBS, levels 1-4, ``configs/pbs/au-pbs.yaml``) and ``se-hct`` (the Swedish HCT
+proposal, ``configs/pbs/se-hct.yaml``); a scheme runs the manoeuvres of the measures it lists. The trailer
+steering is ``unsteered``, ``path-following`` or a trained policy (:func:`policy_steering`).
+
 Each ``measure_*`` function runs its manoeuvre with the batched core, laden and unladen side by side (one
 environment each: a batch of 2), and returns :class:`Measure` objects (value per load, unit). The limits per
 level, the manoeuvre definitions and the source of every number are in ``configs/pbs/au-pbs.yaml``;
@@ -239,6 +243,8 @@ def policy_steering(spec: str) -> Steering:
             env = vec_cls(num_envs=1, vehicle=params.vehicle)  # spaces and vehicle checks of the environment
             try:
                 cache[key] = LearnedPolicy(path, env)
+            except ValueError as e:
+                raise PbsError(str(e).replace("--controller", "--trailer-steering")) from None
             finally:
                 env.close()
         policy = cache[key]
@@ -1001,6 +1007,11 @@ def assess(vehicle: str | Vehicle, load: str = "both", trailer_steering: str = "
         if bar is not None:
             bar.close()
     c = card(v, load, steering, measures, cfg)
+    if "unladen" in cases:
+        c["unladen_tare"] = {u.name: ("vehicle file" if u.unladen is not None else
+                                      "scheme's unladen_semitrailer" if u.kind == "semitrailer" and
+                                      u.mass_kg > cfg["unladen_semitrailer"]["mass_kg"] else "as laden (no unladen data)")
+                             for u in v.units}
     return (c, runs) if keep_runs else c
 
 
