@@ -451,6 +451,8 @@ def measure_low_speed(cases, cfg, steering, progress=None) -> tuple[list[Measure
                    _gains(m.get("driver")), progress=progress)
     run.extra["route"] = route
     run.extra["length_m"] = _length(v0)
+    arc = route.segments[1][1]
+    run.extra["turn_end_s"] = float(m["approach_m"]) + arc["radius_m"] * math.radians(abs(arc["angle_deg"]))
     lssp, fs, ts, fd, ts_units = {}, {}, {}, {}, {}
     steer_axles = [g for g, (i, _, a) in enumerate(v0.axle_list) if i == 0 and a.steerable]
     for load, v in cases.items():
@@ -1078,7 +1080,7 @@ def report_figures(runs: list[Run], cfg: dict) -> dict[str, str]:
         ax.plot(route.xy[:, 0], route.xy[:, 1], "k--", lw=0.8, label="front axle centre route")
         # frame: the turn, one vehicle length of approach and of exit
         v_len = float(r.extra.get("length_m", 20.0))
-        ss = np.linspace(-v_len, route.segment_start_s[2] + v_len, 200)
+        ss = np.linspace(-v_len, float(r.extra["turn_end_s"]) + v_len, 200)
         box = route.at(ss)[0]
         ax.set_xlim(box[:, 0].min() - 4.0, box[:, 0].max() + 4.0)
         ax.set_ylim(box[:, 1].min() - 4.0, box[:, 1].max() + 4.0)
