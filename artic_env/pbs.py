@@ -676,6 +676,45 @@ def log_decrement_damping(signal: np.ndarray, min_fraction: float = 0.05) -> tup
     return _zeta(float(np.mean(mags[:-1] / mags[1:]))), False
 
 
+def linear_modes(vehicle: Vehicle, speed_kmh: float = 100.0, dt: float = 0.05, substeps: int = 10,
+                 settle_steps: int = 60, rel_eps: float = 1e-5) -> list[tuple[float, float]]:
+    """(frequency Hz, damping ratio) of the oscillatory modes of the model linearised about straight running at
+    ``speed_kmh`` with no inputs: the Jacobian of one ``step`` over every state field but time and position, by
+    central differences (all perturbations side by side as one batch), and its eigenvalues z:
+    f = |arg z| / (2 pi dt), zeta = -ln|z| / sqrt(ln^2|z| + arg^2 z)."""
+    p1 = build_params(vehicle, 1)
+    st = dyn.initial_state(p1, speed=speed_kmh / 3.6)
+    for _ in range(settle_steps):
+        st = dyn.step(st, dyn.Inputs.zeros(p1), p1, dt, substeps)
+    names = [f.name for f in dataclasses.fields(st) if f.name not in ("t", "pos")]
+    sizes = [getattr(st, n)[0].size for n in names]
+
+    def flat(x):
+        return np.concatenate([getattr(x, n).reshape(x.n_envs, -1) for n in names], axis=1)
+
+    x0 = flat(st)[0]
+    K = x0.size
+    P = build_params([vehicle] * (2 * K))
+    S = st.select(np.zeros(2 * K, int))
+    eps = rel_eps * np.maximum(1.0, np.abs(x0))
+    X = np.repeat(x0[None], 2 * K, axis=0)
+    X[np.arange(K), np.arange(K)] += eps
+    X[K + np.arange(K), np.arange(K)] -= eps
+    o = 0
+    for n, sz in zip(names, sizes):
+        a = getattr(S, n)
+        a[:] = X[:, o:o + sz].reshape(a.shape)
+        o += sz
+    Y = flat(dyn.step(S, dyn.Inputs.zeros(P), P, dt, substeps))
+    z = np.linalg.eigvals(((Y[:K] - Y[K:]) / (2 * eps)[:, None]).T)
+    out = set()
+    for q in z:
+        ang, mag = abs(float(np.angle(q))), abs(q)
+        if ang > 1e-3 and mag > 1e-9:
+            out.add((ang / (2 * math.pi * dt), -math.log(mag) / math.hypot(math.log(mag), ang)))
+    return sorted(out)
+
+
 def measure_yaw_damping(cases, cfg, steering, progress=None) -> tuple[list[Measure], Run]:
     """Yaw damping ratio from a pulse steer at 100 km/h (module docstring)."""
     m = cfg["manoeuvres"]["pulse_steer"]

@@ -299,3 +299,17 @@ def test_swedish_scheme_runs_its_own_measures():
     assert 0.0 < m["tracking_deviation_m"]["value"] < 1.0
     assert m["braking_in_a_turn_deviation_m"]["limits"] == {"L1": 4.0}
     assert c["level"] in ("L1", "FAIL")
+
+
+def test_yaw_damping_of_a_tractor_semitrailer_matches_its_linearised_yaw_mode():
+    """The model linearised about straight running at 100 km/h (numerical Jacobian of one step) has one
+    lightly damped yaw-articulation mode in 0.1-1 Hz (0.36 Hz, zeta 0.41); the pulse steer's log decrement of the
+    yaw-rate peaks, the lowest over the units, must find its damping. (With several trailers the modes beat and
+    the log decrement falls below the least damped mode: A-double 0.35 against 0.52, A-triple 0.19 against
+    0.36; the standard's measure is the log decrement.)"""
+    v = load_vehicle("tractor-semitrailer")
+    modes = [(f, z) for f, z in pbs.linear_modes(v, 100.0) if 0.1 <= f <= 1.0]
+    f_yaw, z_yaw = min(modes, key=lambda m: m[1])
+    assert 0.2 < f_yaw < 0.6
+    ms, _ = pbs.measure_yaw_damping({"laden": v}, _cfg(), UNSTEERED)
+    assert ms[0].value["laden"] == pytest.approx(z_yaw, abs=0.05)
