@@ -468,8 +468,7 @@ def measure_low_speed(cases, cfg, steering, progress=None) -> tuple[list[Measure
         g0 = steer_axles[0]
         s_t, lat_t = route_frame(route, pts["tyres"][:, 2 * g0 + 1])
         in_turn = (s_c > float(m["approach_m"]) - 1.0)
-        outer_tyre = -lat_t.max() if lat_t.size else 0.0  # the tyre edge's largest outward offset
-        outer_tyre = float(np.max(-lat_t))
+        outer_tyre = float(np.max(-lat_t))  # the outer steer tyre edge's largest outward offset
         fs[load] = max(float(np.max(-lat_c[in_turn])) - outer_tyre, 0.0) if in_turn.any() else 0.0
         # tail swing: each unit's outer rear corner beyond its approach line (y = -W/2 in the route's start frame)
         xy0, h0, _ = route.at(0.0)
@@ -483,7 +482,6 @@ def measure_low_speed(cases, cfg, steering, progress=None) -> tuple[list[Measure
         ts_units[load] = per
         # steer-tyre friction demand
         mu = float(m["mu"])
-        dem = np.zeros(len(cols["t"]))
         fx = sum(cols[f"unit0_axle{k}{S}_fx"] for k in range(len(steer_axles)) for S in "LR")
         fy = sum(cols[f"unit0_axle{k}{S}_fy"] for k in range(len(steer_axles)) for S in "LR")
         fz = sum(cols[f"unit0_axle{k}{S}_fz"] for k in range(len(steer_axles)) for S in "LR")
