@@ -143,6 +143,7 @@ class Route:
             xs.append(gx[1:]); ys.append(gy[1:]); hs.append(h0 + lh[1:]); ks.append(lk[1:])
             x0, y0, h0 = float(gx[-1]), float(gy[-1]), float(h0 + lh[-1])
             self.segment_start_s.append(s_acc)
+            s_acc += float(np.hypot(np.diff(gx), np.diff(gy)).sum())
         self.xy = np.stack([np.concatenate(xs), np.concatenate(ys)], axis=1)
         self.heading = np.concatenate(hs)
         self.curvature = np.concatenate(ks)

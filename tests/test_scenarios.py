@@ -124,3 +124,11 @@ def test_dotted_set_reaches_into_mapping_parameters():
     assert sc.params["brake_factors"] == {"unit0_axle0R": 0.8, "unit0_axle0L": 0.5}
     with pytest.raises(ScenarioError, match="unit0_axle9L"):
         run(load_scenario("split-brake", {"brake_factors.unit0_axle9L": 0.5, "duration_s": 0.5}))
+
+
+def test_route_segment_start_s_is_each_segments_distance_from_the_start():
+    from artic_env.roads import Route
+    r = Route([{"straight": {"length_m": 30.0}}, {"arc": {"radius_m": 20.0, "angle_deg": 90.0}},
+               {"straight": {"length_m": 10.0}}], ds=0.5, tail_m=50.0, lead_m=20.0)
+    arc = 20.0 * math.pi / 2
+    np.testing.assert_allclose(r.segment_start_s, [0.0, 30.0, 30.0 + arc, 40.0 + arc], atol=0.01)
