@@ -41,6 +41,9 @@ class Driver:
     """Route-following steering and speed holding for N environments, each on its own route (a
     RouteBatch; a single Route is used for every environment)."""
 
+    # segments searched behind and ahead of the last projection when the preview point is projected again
+    window_back, window_ahead = 6, 16
+
     def __init__(self, route: Route | RouteBatch, params: Params, gains: DriverGains | None = None):
         if isinstance(route, Route):
             route = RouteBatch([route] * params.n_envs)
@@ -57,9 +60,9 @@ class Driver:
     def reset(self, state: State, mask=None, front_axle=None) -> None:
         """Locate the preview point on the route for the environments in ``mask`` (a whole-route
         search for those; the others keep their position). ``front_axle`` as in ``steer``."""
-        pts = self._preview_point(state, front_axle)
+        pts = self.preview_point(state, front_axle)
         reset = np.ones(len(pts), bool) if (mask is None or self.hint is None) else np.asarray(mask, bool)
-        proj = self.route.project_tracked(pts, self.hint, reset, back=6, ahead=16)
+        proj = self.route.project_tracked(pts, self.hint, reset, back=self.window_back, ahead=self.window_ahead)
         self.hint = proj.index
         self.last = proj
 
@@ -67,25 +70,34 @@ class Driver:
         geo = geometry(state, self.params)
         return geo["axle"][:, 0], geo
 
-    def _preview_point(self, state: State, front_axle=None):
+    def preview_point(self, state: State, front_axle=None) -> np.ndarray:
+        """The preview point (N, 2): the front axle centre (``front_axle``, or from ``state``'s geometry)
+        plus ``preview_m`` along the tractor's heading."""
         fa = self._front_axle(state)[0] if front_axle is None else front_axle
         psi = state.yaw[:, 0]
         L = self.gains.preview_m
         return fa + L * np.stack([np.cos(psi), np.sin(psi)], -1)
 
-    def steer(self, state: State, front_axle=None) -> tuple[np.ndarray, "object"]:
-        """Front road-wheel steer command (N,), rad, and the route projection of the preview point.
-        ``front_axle`` (N, 2), if given, is the front axle centre of ``state`` (saves a geometry pass)."""
-        pts = self._preview_point(state, front_axle)
-        proj = self.route.project(pts, hint=self.hint, back=6, ahead=16)
-        self.hint = proj.index
+    _preview_point = preview_point
+
+    def command(self, state: State, proj) -> np.ndarray:
+        """Front road-wheel steer command (N,), rad, from ``state`` and the route projection ``proj`` of its
+        preview point (the environments compute that projection once per step, in their frame)."""
         g = self.gains
         u = state.vel[:, 0, 0]
         e = -proj.lateral  # positive when the vehicle is right of the route
-        delta = g.heading_gain * wrap_angle(proj.heading - state.yaw[:, 0]) + np.arctan(
+        return g.heading_gain * wrap_angle(proj.heading - state.yaw[:, 0]) + np.arctan(
             g.lateral_gain * e / (np.abs(u) + g.soft_speed))
+
+    def steer(self, state: State, front_axle=None) -> tuple[np.ndarray, "object"]:
+        """Front road-wheel steer command (N,), rad, and the route projection of the preview point
+        (windowed around the last one). ``front_axle`` (N, 2), if given, is the front axle centre of
+        ``state`` (saves a geometry pass)."""
+        pts = self.preview_point(state, front_axle)
+        proj = self.route.project(pts, hint=self.hint, back=self.window_back, ahead=self.window_ahead)
+        self.hint = proj.index
         self.last = proj
-        return delta, proj
+        return self.command(state, proj), proj
 
     def front_s(self, proj=None) -> np.ndarray:
         """Distance along the route of the front axle (N,): that of the preview point in ``proj`` (default: the

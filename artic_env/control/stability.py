@@ -25,9 +25,12 @@ from .trailer_steering import PathFollowing as _PathFollowingLaw
 
 
 def _task(env):
+    """The ArticTask behind an env, a wrapped env, a vector env, or the task itself."""
     e = env
-    while not hasattr(e, "task") and hasattr(e, "env"):
+    while not hasattr(e, "task") and not hasattr(e, "frame") and hasattr(e, "env"):
         e = e.env
+    if hasattr(e, "frame") and hasattr(e, "observation_blocks"):
+        return e
     return e.task if hasattr(e, "task") else e.unwrapped.task
 
 
@@ -49,16 +52,26 @@ class PlainDriver:
 class EBS:
     """Wheel-slip control per brake group: an integral controller moves each group's brake multiplier
     m (action = m - 1) so that the group's mean slip approaches ``target`` (about -0.12: braking near the
-    top of the force curve while keeping lateral grip); a group slipping less gets the full demand."""
+    top of the force curve while keeping lateral grip); a group slipping less gets the full demand.
+
+    It reads the slip from the observation block ``group_slip`` (axle groups, ArticBrakeBend) or
+    ``wheel_slip`` (every wheel its own group, ArticSplitBrake), de-normalised with the block's declared
+    scale (``task.obs_value``)."""
 
     name = "ebs"
+    SLIP_BLOCKS = ("group_slip", "wheel_slip")
 
     def __init__(self, env, target: float = -0.12, gain: float = 2.0):
-        task = _task(env)
-        if not hasattr(task, "obs_slices") or "group_slip" not in task.obs_slices:
-            raise ValueError(f"{self.name} needs an environment with brake groups (ArticBrakeBend, ArticSplitBrake)")
-        self.slip = task.obs_slices["group_slip"]
+        self.task = task = _task(env)
+        blocks = getattr(task, "obs_slices", {})
+        found = [b for b in self.SLIP_BLOCKS if b in blocks]
+        if not found:
+            raise ValueError(f"{self.name} needs an environment with brake groups (ArticBrakeBend, ArticSplitBrake): "
+                             f"an observation block {' or '.join(self.SLIP_BLOCKS)}")
+        self.slip_block = found[0]
         self.n = task.G
+        if blocks[self.slip_block].stop - blocks[self.slip_block].start != self.n:
+            raise ValueError(f"{self.name}: observation block {self.slip_block!r} does not have one entry per brake group")
         self.target = target
         self.gain = gain
         self.m = None
@@ -70,7 +83,8 @@ class EBS:
     def modulation(self, obs):
         if self.m is None or self.m.shape[0] != obs.shape[0]:
             self.m = np.ones((obs.shape[0], self.n))
-        self.m = np.clip(self.m + self.gain * (obs[:, self.slip] - self.target), 0.0, 1.0)
+        slip = self.task.obs_value(obs, self.slip_block)
+        self.m = np.clip(self.m + self.gain * (slip - self.target), 0.0, 1.0)
         return self.m
 
     def __call__(self, obs):
@@ -84,39 +98,61 @@ class ESC(EBS):
     """EBS plus stability feedback. The articulation rate (tractor yaw rate minus trailer yaw rate) tells
     which way the combination is folding: folding faster than the bend asks for (jack-knife: the tractor
     yaws into the trailer) takes brake off the tractor's drive axle; the trailer swinging out takes brake
-    off the trailers. The steer correction counters the tractor's yaw-rate error against the route."""
+    off the trailers. The steer correction counters the tractor's yaw-rate error against the route.
+
+    Everything is read by block name in SI units (``task.obs_value``): ``speed``, ``yaw_rate``,
+    ``articulation``, ``articulation_rate``, ``lane_error`` (as a fraction of ``lane_half_width_m``) and,
+    if the env has it, ``curvature_ahead`` (its first entry). The fold feedback needs axle brake groups
+    (``group_slip`` and the task's ``groups`` axle masks: the tractor's unsteered axles, each trailing unit);
+    with a brake per wheel (``wheel_slip``) only the slip control and the steer correction act."""
 
     name = "esc"
+    # a combination folding at this rate (rad/s, articulation rate plus LEAD_S x articulation) takes all brake
+    # off the group concerned (with art_gain 4: 0.25 rad/s)
+    LEAD_S = 0.5
+    LANE_GAIN = 0.3  # steer correction per lane half-width of lateral error
 
     def __init__(self, env, art_gain: float = 4.0, steer_gain: float = 2.0, **kw):
         super().__init__(env, **kw)
-        task = _task(env)
-        sl = task.obs_slices
-        self.art = sl["articulation"]
-        self.art_rate = sl["articulation_rate"]
-        self.yaw_rate = sl["yaw_rate"]
-        self.speed = sl["speed"]
-        self.lane = sl["lane"]
-        self.curv = sl.get("curvature")
-        self.per_wheel = task.G == 2 * task.A and task.env_id == "ArticSplitBrake-v0"
+        task = self.task
+        blocks = task.obs_slices
+        for b in ("speed", "yaw_rate", "articulation", "articulation_rate", "lane_error"):
+            if b not in blocks:
+                raise ValueError(f"{self.name} needs the observation block {b!r} ({task.env_id} has {list(blocks)})")
+        self.curv = "curvature_ahead" if "curvature_ahead" in blocks else None
+        self.half_width = float(task.cfg["lane_half_width_m"])
+        # the fold feedback acts on axle groups: which group brakes the tractor's unsteered (drive) axles and
+        # which brake the trailing units, from the task's axle masks
+        self.drive_groups, self.trailer_groups = [], []
+        if self.slip_block == "group_slip" and task.C:
+            unit = task.params.axle_unit
+            for g, mask in enumerate(task.groups):
+                axles = np.nonzero(mask)[0]
+                if axles.size and (unit[axles] == 0).all() and not set(axles) & set(task.steer_axles_tractor):
+                    self.drive_groups.append(g)
+                elif axles.size and (unit[axles] >= 1).all():
+                    self.trailer_groups.append(g)
         self.art_gain = art_gain
         self.steer_gain = steer_gain
 
     def __call__(self, obs):
         obs = np.atleast_2d(obs)
+        task = self.task
         m = self.modulation(obs).copy()
         a = np.zeros((obs.shape[0], 1 + self.n), dtype=np.float32)
-        if obs[:, self.art_rate].shape[1] and not self.per_wheel:
-            rate = obs[:, self.art_rate][:, 0] * 0.5 + obs[:, self.art][:, 0] * 0.5 * 0.5  # rad/s, with a lead
+        yaw_rate = task.obs_value(obs, "yaw_rate")
+        if self.drive_groups or self.trailer_groups:
+            rate = task.obs_value(obs, "articulation_rate")[:, 0] + self.LEAD_S * task.obs_value(obs, "articulation")[:, 0]
             fold = np.clip(self.art_gain * np.abs(rate), 0.0, 1.0)
-            r_tractor = obs[:, self.yaw_rate][:, 0]
-            jack = np.sign(rate) == np.sign(r_tractor + 1e-9)  # the tractor turns further into the trailer
-            m[:, 1] = np.where(jack, m[:, 1] * (1.0 - fold), m[:, 1])  # drive axle(s)
-            m[:, 2:] = np.where(jack[:, None], m[:, 2:], m[:, 2:] * (1.0 - fold[:, None]))
-        u = obs[:, self.speed][:, 0] * 25.0
-        r = obs[:, self.yaw_rate][:, 0] * 0.5
-        kappa = obs[:, self.curv][:, 0] / 100.0 if self.curv is not None else 0.0
-        a[:, 0] = np.clip(self.steer_gain * (u * kappa - r) - 0.3 * obs[:, self.lane][:, 0], -1.0, 1.0)
+            jack = np.sign(rate) == np.sign(yaw_rate[:, 0] + 1e-9)  # the tractor turns further into the trailer
+            d, t = self.drive_groups, self.trailer_groups
+            m[:, d] = np.where(jack[:, None], m[:, d] * (1.0 - fold[:, None]), m[:, d])
+            m[:, t] = np.where(jack[:, None], m[:, t], m[:, t] * (1.0 - fold[:, None]))
+        u = task.obs_value(obs, "speed")[:, 0]
+        r = yaw_rate[:, 0]
+        kappa = task.obs_value(obs, self.curv)[:, 0] if self.curv is not None else 0.0
+        lane = task.obs_value(obs, "lane_error")[:, 0] / self.half_width
+        a[:, 0] = np.clip(self.steer_gain * (u * kappa - r) - self.LANE_GAIN * lane, -1.0, 1.0)
         a[:, 1:] = m - 1.0
         return a
 

@@ -6,10 +6,19 @@ Gymnasium ``Env`` (N = 1), the native ``VectorEnv`` and the stable-baselines3 ``
 shells over it (``artic_env/envs/shells.py``, ``artic_env/sb3.py``), so every view of an environment
 steps the same code.
 
+Every step computes, once, everything derived from the new state into one immutable :class:`~.frame.Frame`
+(``task.frame``: geometry, the route projection of the driver's preview point, lane and heading errors,
+every unit's offset from the lane, off-tracking from the fifth-wheel path, articulation, the driver's next
+command, and the task's own quantities); a reset builds the frame of the new episodes the same way. The
+observation, the reward, the termination and the info read only from frames (the new one and the one
+before the step), and the next step's driver command is the frame's.
+
 Each environment module subclasses ArticTask and defines what is specific to it: how an episode is
-sampled (``sample_episode``), the route (``make_route``), the action (``apply_action``), the
-observation (``observe``) and the reward and termination (``evaluate``). Its tunable numbers live in
-``configs/envs/<ENV_ID>.yaml``; keyword arguments of ``gymnasium.make`` override them, and an unknown
+sampled (``sample_episode``), the route (``make_route``), the action (``apply_action``), its own frame
+quantities (``frame_cls`` and ``frame_fields``), the observation as named blocks
+(``observation_blocks``, :class:`~.frame.ObsBlock`; size, slices, ``observe`` and the de-normalisation
+``obs_value`` derive from them) and the reward and termination (``evaluate``). Its tunable numbers live
+in ``configs/envs/<ENV_ID>.yaml``; keyword arguments of ``gymnasium.make`` override them, and an unknown
 keyword raises TypeError naming it.
 """
 from __future__ import annotations
@@ -22,10 +31,12 @@ import yaml
 
 from .. import dynamics as dyn
 from ..control.driver import Driver, DriverGains
+from ..dynamics.common import wrap_angle
 from ..dynamics.params import A_SMAX, A_X, Params, build_params
 from ..metrics import PathHistory, ltr, rollover_flags
 from ..roads import Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
+from .frame import Frame, ObsBlock, block_size
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
 # failure codes (index) and names: left_lane is ArticSplitBrake-v0's lane exit (lane_failures), plough_out
@@ -74,6 +85,10 @@ class ArticTask:
     requires_steerable_trailer_axles: bool = False
     # final-info keys that are the task's own results per episode (``artic evaluate`` reports their means)
     episode_metrics: tuple[str, ...] = ()
+    # the frame class (a subclass of Frame with the task's own fields, filled by ``frame_fields``)
+    frame_cls: type = Frame
+    # the observation, block by block (sizes in the dimensions of ``dims``)
+    observation_blocks: tuple[ObsBlock, ...] = ()
 
     def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
                  **kwargs):
@@ -116,9 +131,10 @@ class ArticTask:
                              "or dolly axles have steer_max_deg > 0")
         self.max_art = np.zeros((self.N, self.C))
         self.max_off = np.zeros((self.N, self.U - 1))
-        self._reset_flags = np.ones(self.N, bool)
+        self.frame: Frame | None = None  # built by the first reset
         self.last_info: dict = {}
         self.setup()
+        self._layout = self._observation_layout()
 
     # -- hooks for the environment modules -----------------------------------------------------
     def setup(self) -> None:
@@ -138,19 +154,26 @@ class ArticTask:
     def action_size(self) -> int:
         raise NotImplementedError
 
-    @property
-    def observation_size(self) -> int:
-        raise NotImplementedError
-
     def apply_action(self, action: np.ndarray) -> dyn.Inputs:
+        """The dynamics inputs for the clipped action (N, n): the driver's command is ``self.frame``'s (the
+        frame of the state the step starts from)."""
         raise NotImplementedError
 
-    def observe(self) -> np.ndarray:
+    def frame_fields(self, base: dict, prev: Frame | None, reset: np.ndarray) -> dict:
+        """The task's own frame fields (those ``frame_cls`` adds to Frame), from the common ones ``base``
+        (the keyword arguments of Frame), the frame before (None before the first reset) and the reset mask
+        (environments whose episode starts in this frame)."""
+        return {}
+
+    def evaluate(self, prev: Frame, frame: Frame, info: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(reward, terminated, is_success) for every environment after a step, from the frames before and
+        after it (``info`` holds the common entries; the task adds its own)."""
         raise NotImplementedError
 
-    def evaluate(self, prev: dyn.State, info: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(reward, terminated, is_success) for every environment after a step."""
-        raise NotImplementedError
+    def dims(self) -> dict:
+        """The dimensions the observation blocks' sizes are written in: U units, C couplings, A axles, S
+        steerable trailer axles (tasks add their own, e.g. G brake groups)."""
+        return {"U": self.U, "C": self.C, "A": self.A, "S": len(self.trailer_steer_axles)}
 
     # -- episode management ------------------------------------------------------------------
     def seed(self, seeds) -> None:
@@ -175,6 +198,8 @@ class ArticTask:
             return
         mask = np.zeros(self.N, bool)
         mask[idx] = True
+        # the frames keep the state they describe: write the new episodes into a copy
+        self.state = self.state.copy()
         for i in idx:
             ep = self.sample_episode(self.rngs[i])
             for k, v in ep.items():
@@ -196,14 +221,19 @@ class ArticTask:
         self.driver.mass = self.params.total_mass()
         self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
         geo = dyn.geometry(self.state, self.params)
-        self.geo = geo
-        self.driver.reset(self.state, mask, front_axle=geo["axle"][:, 0])
         self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
         self.steps[idx] = 0
         self.max_art[idx] = 0.0
         self.max_off[idx] = 0.0
-        self._reset_flags |= mask
         self.on_reset(idx)
+        if self.frame is None or mask.all():
+            self.frame = self.build_frame(mask, geo)
+        else:  # the other environments keep their frame (and the trail's search hints)
+            saved = {k: v.copy() for k, v in self.trail.hints.items()}
+            new = self.build_frame(mask, geo)
+            for k, v in saved.items():
+                self.trail.hints[k][~mask] = v[~mask]
+            self.frame = self.frame.merge(new, mask)
 
     def _update_static(self, idx) -> np.ndarray:
         fz = self.driver.static_fz.copy()
@@ -212,7 +242,7 @@ class ArticTask:
         return fz
 
     def on_reset(self, idx) -> None:
-        """Task-specific per-episode initialisation after the common reset."""
+        """Task-specific per-episode initialisation after the common reset (before the new frame is built)."""
 
     def reset_info(self, i: int) -> dict:
         """The info returned by reset for environment ``i`` (episode parameters, for evaluation)."""
@@ -239,48 +269,91 @@ class ArticTask:
 
     def step(self, action):
         a = self.check_action(action)
-        prev = self.state
+        prev = self.frame
         inputs = self.apply_action(a)
         self.state = dyn.step(self.state, inputs, self.params, self.dt, self.substeps)
         self.steps += 1
-        info = self.common_info()
-        reward, terminated, success = self.evaluate(prev, info)
+        self.frame = frame = self.build_frame()
+        self.max_art = np.maximum(self.max_art, np.abs(np.degrees(frame.articulation)))
+        self.max_off = np.maximum(self.max_off, np.abs(frame.offtracking))
+        info = self.common_info(frame)
+        reward, terminated, success = self.evaluate(prev, frame, info)
         truncated = (self.steps >= self.max_steps) & ~terminated
         info["is_success"] = success
-        self._reset_flags[:] = False
         self.last_info = info
         return self.observe(), reward.astype(np.float64), terminated, truncated, info
 
-    def common_info(self) -> dict:
+    # -- the frame -----------------------------------------------------------------------------
+    def build_frame(self, reset: np.ndarray | None = None, geo: dict | None = None) -> Frame:
+        """The frame of the current state. After a step (``reset`` None) the lead point's trail grows first
+        and every search starts from the last frame's hints; at a reset the environments in ``reset`` are
+        searched on their whole route and trail."""
         st, p = self.state, self.params
-        geo = dyn.geometry(st, p)
-        self.trail.append(self._lead_point(geo))
-        self.geo = geo
-        art = np.degrees(dyn.articulation(st))
-        abs_art = np.abs(art)
+        prev = self.frame
+        geo = dyn.geometry(st, p) if geo is None else geo
+        if reset is None:
+            self.trail.append(self._lead_point(geo))
+            reset = np.zeros(self.N, bool)
+        search = reset if prev is not None else np.ones(self.N, bool)
+        d = self.driver
+        pts = d.preview_point(st, geo["axle"][:, 0])
+        proj = self.routes.project_tracked(pts, None if prev is None else prev.preview.index.copy(), search,
+                                           back=d.window_back, ahead=d.window_ahead)
+        unit_pts = np.empty((self.N, 2 * self.U, 2))
+        unit_pts[:, 0::2] = geo["cg"]
+        unit_pts[:, 1::2] = geo["rear"]
+        unit_lat, unit_idx = self.routes.lateral_many(
+            unit_pts, None if prev is None else prev.unit_route_index.copy(), search)
         off = np.zeros((self.N, self.U - 1))
+        trail_hd = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
-            left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
+            left, heading, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], search)
             off[:, i - 1] = left * turn
-        self.max_art = np.maximum(self.max_art, abs_art)
-        self.max_off = np.maximum(self.max_off, np.abs(off))
-        proj = self.driver.last
+            trail_hd[:, i - 1] = wrap_angle(heading - st.yaw[:, i])
+        art = dyn.articulation(st)
+        base = dict(
+            state=st, reset=reset.copy(), geo=geo, preview=proj, front_s=proj.s - d.gains.preview_m,
+            lane_error=proj.lateral, heading_error=wrap_angle(proj.heading - st.yaw[:, 0]),
+            unit_lane_error=unit_lat, unit_route_index=unit_idx,
+            speed=st.vel[:, 0, 0], lateral_speed=st.vel[:, 0, 1], yaw_rate=st.vel[:, :, 2],
+            lateral_acceleration=st.acc[:, :, 1], tractor_acceleration=st.acc[:, 0, :],
+            articulation=art, articulation_rate=st.vel[:, :-1, 2] - st.vel[:, 1:, 2],
+            wheel_slip=st.tyre[..., dyn.T_SLIP].reshape(self.N, -1), trailer_steer=st.steer[:, self.trailer_steer_axles],
+            offtracking=off, trail_heading_error=trail_hd,
+            jackknife=(np.abs(np.degrees(art)) > self.cfg["jackknife_deg"]).any(axis=1) if self.C
+            else np.zeros(self.N, bool),
+            rollover=rollover_flags(st, p), ltr=ltr(st, p), driver_steer=d.command(st, proj))
+        base.update(self.frame_fields(base, prev, reset))
+        return self.frame_cls.make(**base)
+
+    @property
+    def geo(self) -> dict:
+        """Geometry of the current state (the frame's)."""
+        return self.frame.geo
+
+    @property
+    def _reset_flags(self) -> np.ndarray:
+        """Environments whose episode started in the current frame (no step since their reset)."""
+        return self.frame.reset
+
+    def common_info(self, frame: Frame) -> dict:
+        """The info entries every environment returns, from the frame after a step."""
         return {
-            "articulation_deg": art,
-            "offtracking_m": off,
-            "jackknife": (abs_art > self.cfg["jackknife_deg"]).any(axis=1) if self.C else np.zeros(self.N, bool),
-            "rollover": rollover_flags(st, p).any(axis=1),
-            "lane_error_m": proj.lateral.copy() if proj is not None else np.zeros(self.N),
-            "speed_kmh": st.vel[:, 0, 0] * 3.6,
-            "ltr": ltr(st, p),
+            "articulation_deg": np.degrees(frame.articulation),
+            "offtracking_m": frame.offtracking.copy(),
+            "jackknife": frame.jackknife.copy(),
+            "rollover": frame.rollover.any(axis=1),
+            "lane_error_m": frame.lane_error.copy(),
+            "speed_kmh": frame.speed * 3.6,
+            "ltr": frame.ltr.copy(),
             "max_articulation_deg": self.max_art.max(axis=1) if self.C else np.zeros(self.N),
             "max_offtracking_m": self.max_off.max(axis=1) if self.U > 1 else np.zeros(self.N),
         }
 
-    def lane_failures(self, info: dict) -> np.ndarray:
+    def lane_failures(self, frame: Frame, info: dict) -> np.ndarray:
         """Failure code per environment (index into FAILURES): a jack-knife or rollover, else the tractor
         leaving the lane, else a trailer leaving it first (trailer swing); 0 when none."""
-        out = np.abs(self.unit_lane_errors()) > self.cfg["lane_half_width_m"]
+        out = np.abs(frame.unit_lane_error) > self.cfg["lane_half_width_m"]
         tractor_out = out[:, :2].any(axis=1)
         fail = np.zeros(self.N, np.int64)
         fail[tractor_out] = FAILURES.index("left_lane")
@@ -289,19 +362,85 @@ class ArticTask:
         fail[info["rollover"]] = FAILURES.index("rollover")
         return fail
 
-    # -- observation helpers -------------------------------------------------------------------
-    def route_errors(self):
-        """Lateral error (positive left) and heading error (route minus tractor) of the driver's point."""
-        proj = self.driver.last
-        herr = (proj.heading - self.state.yaw[:, 0] + np.pi) % (2 * np.pi) - np.pi
-        return proj.lateral, herr, proj.s
+    # -- the observation -----------------------------------------------------------------------
+    def _observation_layout(self) -> list:
+        """(block, slice) per observation block, for this vehicle (sizes from ``dims``); every block's scale
+        checked once here (see ``_scale``)."""
+        dims = self.dims()
+        out, k = [], 0
+        for b in self.observation_blocks:
+            if b.name in [o.name for o, _ in out]:
+                raise ValueError(f"{self.env_id}: observation block {b.name!r} declared twice")
+            n = block_size(b.size, dims)
+            out.append((b, slice(k, k + n)))
+            k += n
+        self._layout = out
+        for b, sl in out:
+            self._scale(b, sl)
+        return out
 
-    def unit_lane_errors(self) -> np.ndarray:
-        """Lateral offset from the route (N, 2U): every unit's CG and rear end (windowed search)."""
-        geo = self.geo
-        pts = np.empty((self.N, 2 * self.U, 2))
-        pts[:, 0::2] = geo["cg"]
-        pts[:, 1::2] = geo["rear"]
-        lateral, self._lane_hints = self.routes.lateral_many(pts, getattr(self, "_lane_hints", None),
-                                                             self._reset_flags)
-        return lateral
+    def _scale(self, b: ObsBlock, sl: slice) -> np.ndarray | float:
+        """Block ``b``'s divisor: a number, a config value, or a task attribute's per-entry values ((n,) or
+        (N, n), read at every call: it may change with the episode)."""
+        if b.gain is not None:
+            return 1.0 / b.gain
+        if not isinstance(b.scale, str):
+            return float(b.scale)
+        if b.scale in self.cfg:
+            v = self.cfg[b.scale]
+        elif hasattr(self, b.scale):
+            v = getattr(self, b.scale)
+        else:
+            raise ValueError(f"{self.env_id}: observation block {b.name!r}: scale {b.scale!r} is neither a "
+                             "config key nor a task attribute")
+        v = np.asarray(v, float)
+        n = sl.stop - sl.start
+        if v.shape not in ((), (n,), (self.N, n)):
+            raise ValueError(f"{self.env_id}: observation block {b.name!r}: scale {b.scale!r} has shape {v.shape}, "
+                             f"expected (), ({n},) or ({self.N}, {n})")
+        if not (np.isfinite(v).all() and (v > 0).all()):
+            raise ValueError(f"{self.env_id}: observation block {b.name!r}: scale {b.scale!r} must be positive "
+                             f"and finite, got {v}")
+        return float(v) if v.ndim == 0 else v
+
+    @property
+    def observation_size(self) -> int:
+        """The observation's length, the sum of its blocks' sizes for this vehicle."""
+        return self._layout[-1][1].stop if self._layout else 0
+
+    @property
+    def obs_slices(self) -> dict:
+        """Where each observation block sits, by name (slices into the observation's last axis)."""
+        return {b.name: sl for b, sl in self._layout}
+
+    def obs_block(self, name: str) -> ObsBlock:
+        """The declaration of observation block ``name``."""
+        for b, _ in self._layout:
+            if b.name == name:
+                return b
+        raise KeyError(f"{self.env_id}: no observation block {name!r}; blocks: {list(self.obs_slices)}")
+
+    def obs_value(self, obs: np.ndarray, name: str) -> np.ndarray:
+        """Block ``name`` of observations ``obs`` (N, n) back in its unit (N, size): the declared scale undone
+        (an entry the block or the shell clipped stays at its limit)."""
+        for b, sl in self._layout:
+            if b.name == name:
+                v = np.atleast_2d(np.asarray(obs, np.float64))[:, sl]
+                return v / b.gain if b.gain is not None else v * self._scale(b, sl)
+        raise KeyError(f"{self.env_id}: no observation block {name!r}; blocks: {list(self.obs_slices)}")
+
+    def observe(self, frame: Frame | None = None) -> np.ndarray:
+        """The observation (N, n) of ``frame`` (default: the current one), block by block."""
+        f = self.frame if frame is None else frame
+        parts = []
+        for b, sl in self._layout:
+            raw = getattr(f, b.source)
+            raw = np.asarray(raw if b.index is None else raw[..., b.index], float).reshape(self.N, -1)
+            if raw.shape[1] != sl.stop - sl.start:
+                raise ValueError(f"{self.env_id}: observation block {b.name!r} declares {sl.stop - sl.start} "
+                                 f"entries (size {b.size!r}) but frame field {b.source!r} has {raw.shape[1]}")
+            v = raw * b.gain if b.gain is not None else raw / self._scale(b, sl)
+            if b.clip is not None:
+                v = np.clip(v, -b.clip, b.clip)
+            parts.append(v)
+        return np.concatenate(parts, axis=1) if parts else np.zeros((self.N, 0))

@@ -122,13 +122,16 @@ working ABS per unit).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import dynamics as dyn
+from ..dynamics.common import wrap_angle
 from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, FAILURES, ArticTask
+from .frame import Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
 
 CURVATURE_AHEAD_M = np.array([0.0, 10.0, 20.0, 40.0])  # observed curvature this far ahead of the preview point
@@ -145,8 +148,18 @@ def brake_groups(task) -> list[np.ndarray]:
     return groups
 
 
-def _wrap(a):
-    return (a + np.pi) % (2 * np.pi) - np.pi
+@dataclass(frozen=True)
+class BrakeBendFrame(Frame):
+    group_slip: np.ndarray  # (N, G) mean wheel slip of each brake group
+    curvature_ahead: np.ndarray  # (N, 4) route curvature CURVATURE_AHEAD_M ahead of the preview point, 1/m
+    brake_t0: np.ndarray  # (N,) time the driver started braking, s (NaN before)
+    pedal: np.ndarray  # (N,) the driver's brake level from this state (applied in the next step), 0..1
+    lateral_deviation: np.ndarray  # (N,) largest |offset from the lane centre| of the units' CGs and rear ends, m
+    yaw_departure: np.ndarray  # (N, U) each unit's yaw minus the route heading nearest its CG, wrapped, rad
+
+    @property
+    def braking(self) -> np.ndarray:
+        return ~np.isnan(self.brake_t0)
 
 
 class BrakeBendTask(ArticTask):
@@ -156,6 +169,27 @@ class BrakeBendTask(ArticTask):
     # episodes (stop_distance_m is reported separately, over successful stops)
     failure_kinds = ("jackknife", "trailer_swing", "plough_out", "rollover")
     episode_metrics = ("max_lateral_deviation_m",)
+    frame_cls = BrakeBendFrame
+    observation_blocks = (
+        ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor longitudinal speed"),
+        ObsBlock("lateral_speed", "1", "lateral_speed", 2.0, "m/s", "tractor lateral speed"),
+        ObsBlock("yaw_rate", "U", "yaw_rate", 0.5, "rad/s", "yaw rate of each unit"),
+        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling"),
+        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+        ObsBlock("group_slip", "G", "group_slip", 1.0, "", "mean wheel slip of each brake group, (omega R - u) / "
+                 "max(u, 0.5 m/s): -1 locked", clip=1.5),
+        ObsBlock("lane_error", "1", "lane_error", "lane_half_width_m", "m",
+                 "lateral error of the driver's preview point from the lane centre (left +)"),
+        ObsBlock("heading_error", "1", "heading_error", 0.2, "rad",
+                 "route heading at the preview point minus the tractor's yaw"),
+        ObsBlock("curvature_ahead", "4", "curvature_ahead", 1.0, "1/m",
+                 "route curvature 0, 10, 20, 40 m ahead of the driver's preview point", gain=100.0),
+        ObsBlock("brake_demand", "1", "pedal", 1.0, "", "the driver's brake level (0..1) from this state"),
+        ObsBlock("driver_steer", "1", "driver_steer", 0.2, "rad",
+                 "the driver's front steer command from this state"),
+        ObsBlock("acceleration", "2", "tractor_acceleration", G, "m/s^2",
+                 "tractor longitudinal and lateral acceleration", scale_text="/ g"),
+    )
 
     def setup(self):
         c = self.cfg
@@ -182,14 +216,11 @@ class BrakeBendTask(ArticTask):
         if not 0.0 < c["jackknife_deg"] < 90.0:
             raise ValueError(f"{self.env_id}: jackknife_deg must be within 0..90, got {c['jackknife_deg']!r}")
         self._loads, self._load_p = loads, probs / probs.sum()
-        self.last_steer = np.zeros(self.N)
         self.groups = brake_groups(self)
         self.G = len(self.groups)
         self.group_of_axle = np.zeros(self.A, np.int64)
         for g, m in enumerate(self.groups):
             self.group_of_axle[m] = g
-        self.brake_t0 = np.full(self.N, np.nan)
-        self.pedal = np.zeros(self.N)
         self.failure = np.zeros(self.N, np.int64)
         self.abs_m = np.ones((self.N, self.A))  # the vehicle's own ABS: brake multiplier per axle
         self.abs_axle = np.zeros((self.N, self.A), bool)  # axles with working ABS in this episode
@@ -199,20 +230,8 @@ class BrakeBendTask(ArticTask):
     def action_size(self):
         return 1 + self.G
 
-    @property
-    def observation_size(self):
-        return 2 + self.U + 2 * self.C + self.G + 2 + 4 + 2 + 2
-
-    @property
-    def obs_slices(self) -> dict:
-        """Where each observation block sits (for scripted controllers)."""
-        sizes = [("speed", 2), ("yaw_rate", self.U), ("articulation", self.C), ("articulation_rate", self.C),
-                 ("group_slip", self.G), ("lane", 2), ("curvature", 4), ("driver", 2), ("accel", 2)]
-        out, k = {}, 0
-        for name, n in sizes:
-            out[name] = slice(k, k + n)
-            k += n
-        return out
+    def dims(self):
+        return {**super().dims(), "G": self.G}
 
     def default_route(self):
         return Route([{"straight": {"length_m": 40.0}}, {"arc": {"radius_m": 200.0, "angle_deg": 90.0}}],
@@ -261,17 +280,13 @@ class BrakeBendTask(ArticTask):
         return f
 
     def on_reset(self, idx):
-        self.brake_t0[idx] = np.nan
-        self.pedal[idx] = 0.0
         self.failure[idx] = 0
         self.max_dev[idx] = 0.0
-        self.last_steer[idx] = 0.0  # no steering command yet in a new episode
         # brake capacity per axle: the vehicle data's (sized for the laden vehicle) times the episode's factors;
         # reset_envs has just copied the unscaled row in, so this does not accumulate
         self.params.axle_field("tbmax")[idx, :] *= self.brake_factors(idx)
         self.abs_m[idx] = 1.0
         self.abs_axle[idx] = self.ep["abs"][idx][:, self.params.axle_unit] > 0.5
-        self.driver.steer(self.state, self.geo["axle"][:, 0])  # locate the preview point for the first observation
 
     def reset_info(self, i):
         ep = self.ep
@@ -281,67 +296,54 @@ class BrakeBendTask(ArticTask):
                 "trailer_brake_factor": ep["trailer_brake"][i].tolist(),
                 "abs": [bool(x > 0.5) for x in ep["abs"][i]]}
 
+    def frame_fields(self, base, prev, reset):
+        st = base["state"]
+        slip = base["wheel_slip"].reshape(self.N, self.A, 2).mean(axis=2)  # (N, A)
+        # the driver brakes from where the front axle passes brake_at_m: the pedal ramps to every brake's
+        # capacity in brake_ramp_s
+        t0 = np.full(self.N, np.nan) if prev is None else np.where(reset, np.nan, prev.brake_t0)
+        t0 = np.where(np.isnan(t0) & (base["front_s"] >= self.ep["brake_at_m"]), st.t, t0)
+        braking = ~np.isnan(t0)
+        elapsed = st.t - np.where(braking, t0, 0.0)  # (the value where not braking is unused)
+        seg = base["unit_route_index"][:, 0::2]  # route segments nearest the units' CGs
+        return {
+            "group_slip": np.stack([slip[:, m].mean(axis=1) for m in self.groups], axis=1),
+            "curvature_ahead": self.routes.curvature_at(base["preview"].s[:, None] + CURVATURE_AHEAD_M[None, :],
+                                                        base["preview"].index),
+            "brake_t0": t0,
+            "pedal": np.where(braking, np.clip(elapsed / self.cfg["brake_ramp_s"], 0, 1), 0.0),
+            "lateral_deviation": np.abs(base["unit_lane_error"]).max(axis=1),
+            "yaw_departure": wrap_angle(st.yaw - np.take_along_axis(self.routes.heading, seg, axis=1)),
+        }
+
     def apply_action(self, a):
-        st, p, c = self.state, self.params, self.cfg
-        delta, proj = self.driver.steer(st, self.geo["axle"][:, 0])
-        t = st.t
-        s_front = self.driver.front_s(proj)
-        start = np.isnan(self.brake_t0) & (s_front >= self.ep["brake_at_m"])
-        self.brake_t0[start] = t[start]
-        braking = ~np.isnan(self.brake_t0)
-        elapsed = t - np.where(braking, self.brake_t0, 0.0)  # (the value where not braking is unused)
-        self.pedal = np.where(braking, np.clip(elapsed / c["brake_ramp_s"], 0, 1), 0.0)
+        st, p, c, f = self.state, self.params, self.cfg, self.frame
         steer = np.zeros((self.N, self.A))
-        steer[:, self.steer_axles_tractor] = (delta + a[:, 0] * math.radians(c["steer_correction_max_deg"]))[:, None]
+        steer[:, self.steer_axles_tractor] = (f.driver_steer + a[:, 0] * math.radians(c["steer_correction_max_deg"]))[:, None]
         drive, service = self.driver.speed(st, self.ep["speed"])
         mod = np.clip(1.0 + a[:, 1:], 0.0, 1.0)[:, self.group_of_axle]  # (N, A)
         # the vehicle's own ABS (where it works): releases an axle whose wheels slip beyond the target
+        braking = f.braking
         slip = st.tyre[..., dyn.T_SLIP].min(axis=2)
         self.abs_m = np.where(self.abs_axle & braking[:, None],
                               np.clip(self.abs_m + c["abs_gain"] * (slip - c["abs_slip_target"]), 0.0, 1.0), 1.0)
-        demand = self.pedal[:, None] * p.axle_field("tbmax")[:, :] * self.abs_m * mod
-        self.last_steer = np.array(delta, dtype=float)
+        demand = f.pedal[:, None] * p.axle_field("tbmax")[:, :] * self.abs_m * mod
         return dyn.Inputs(steer, np.where(braking, 0.0, drive), np.where(braking[:, None, None], demand[:, :, None], service))
 
-    def group_slip(self):
-        slip = self.state.tyre[..., dyn.T_SLIP].mean(axis=2)  # (N, A)
-        return np.stack([slip[:, m].mean(axis=1) for m in self.groups], axis=1)
-
-    def observe(self):
-        st = self.state
-        lat, herr, s = self.route_errors()
-        curv = self.routes.curvature_at(s[:, None] + CURVATURE_AHEAD_M[None, :],
-                                         self.driver.last.index)
-        art = dyn.articulation(st)
-        art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
-        obs = np.concatenate([
-            st.vel[:, 0, :1] / 25.0, st.vel[:, 0, 1:2] / 2.0, st.vel[:, :, 2] / 0.5, art / 0.5, art_rate / 0.5,
-            np.clip(self.group_slip(), -1.5, 1.5), (lat / self.cfg["lane_half_width_m"])[:, None],
-            (herr / 0.2)[:, None], curv * 100.0, self.pedal[:, None],
-            (self.last_steer / 0.2)[:, None], st.acc[:, 0, :] / G], axis=1)
-        return obs
-
-    def yaw_departure(self) -> np.ndarray:
-        """Each unit's heading minus the route's heading at the point of the route nearest its CG (N, U), rad
-        (uses the segment indices of the last ``unit_lane_errors`` call)."""
-        seg = self._lane_hints[:, 0::2]
-        hd = np.take_along_axis(self.routes.heading, seg, axis=1)
-        return _wrap(self.state.yaw - hd)
-
-    def classify(self, info: dict, deviation: np.ndarray) -> np.ndarray:
+    def classify(self, frame: BrakeBendFrame) -> np.ndarray:
         """Failure code per environment (index into FAILURES), 0 while none; see the module docstring."""
         c = self.cfg
         fail = np.zeros(self.N, np.int64)
-        off_road = deviation > c["max_lateral_deviation_m"]
+        off_road = frame.lateral_deviation > c["max_lateral_deviation_m"]
         if self.C:
-            art = np.abs(np.radians(info["articulation_deg"]))
+            art = np.abs(frame.articulation)
             over = art.max(axis=1) > math.radians(c["jackknife_deg"])
             j = art.argmax(axis=1)  # the coupling that folds most
-            dep = np.abs(self.yaw_departure())
+            dep = np.abs(frame.yaw_departure)
             rows = np.arange(self.N)
             # the axle groups that carry coupling j's two units: the front unit's rear axles (the tractor's
             # drive group for j = 0, else the unit's group) and the rear unit's
-            locked = self.group_slip() < c["locked_slip"]
+            locked = frame.group_slip < c["locked_slip"]
             front_g = np.where(j == 0, 1, j + 1)
             front_slides, rear_slides = locked[rows, front_g], locked[rows, j + 2]
             front_turns = dep[rows, j] >= dep[rows, j + 1]  # the front unit's heading left the route's more
@@ -357,32 +359,29 @@ class BrakeBendTask(ArticTask):
             fail[exit_ & rear_slides & ~front_slides & ~front_turns] = TRAILER_SWING
         else:
             fail[off_road] = PLOUGH_OUT
-        fail[info["rollover"]] = ROLLOVER
+        fail[frame.rollover.any(axis=1)] = ROLLOVER
         return fail
 
-    def evaluate(self, prev, info):
+    def evaluate(self, prev, frame, info):
         c = self.cfg
-        st = self.state
         half = c["lane_half_width_m"]
-        deviation = np.abs(self.unit_lane_errors()).max(axis=1)
-        self.max_dev = np.maximum(self.max_dev, deviation)
-        fail = self.classify(info, deviation)
-        braking = ~np.isnan(self.brake_t0)
-        success = braking & (st.vel[:, 0, 0] * 3.6 < c["success_speed_kmh"]) & (fail == 0)
-        du = np.maximum(prev.vel[:, 0, 0] - st.vel[:, 0, 0], 0.0)
+        self.max_dev = np.maximum(self.max_dev, frame.lateral_deviation)
+        fail = self.classify(frame)
+        braking = prev.braking  # the driver braked during this step
+        success = braking & (frame.speed * 3.6 < c["success_speed_kmh"]) & (fail == 0)
+        du = np.maximum(prev.speed - frame.speed, 0.0)
         art = np.abs(info["articulation_deg"]).max(axis=1) if self.C else np.zeros(self.N)
         soft = c["soft_articulation_deg"]
-        reward = (c["reward_speed"] * du - c["reward_lane"] * (info["lane_error_m"] / half) ** 2
+        reward = (c["reward_speed"] * du - c["reward_lane"] * (frame.lane_error / half) ** 2
                   - np.where(braking, c["reward_time"], 0.0)
                   - c["reward_articulation"] * (np.maximum(art - soft, 0.0) / soft) ** 2
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
         info["failure"] = FAILURE_NAMES[fail]
-        info["brake_level"] = self.pedal.copy()
-        info["yaw_departure_deg"] = np.degrees(self.yaw_departure())
-        info["lateral_deviation_m"] = deviation
+        info["brake_level"] = prev.pedal.copy()  # applied during this step
+        info["yaw_departure_deg"] = np.degrees(frame.yaw_departure)
+        info["lateral_deviation_m"] = frame.lateral_deviation.copy()
         info["max_lateral_deviation_m"] = self.max_dev.copy()
-        s_front = self.driver.front_s()
-        info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], -1.0)  # -1 until stopped
+        info["stop_distance_m"] = np.where(success, frame.front_s - self.ep["brake_at_m"], -1.0)  # -1 until stopped
         return reward, (fail > 0) | success, success
 
 

@@ -102,6 +102,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -110,11 +111,19 @@ from ..dynamics.params import G, Params, build_params
 from ..roads import Route
 from ..vehicles import Unladen
 from .base import ArticTask
+from .frame import Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
 
 _TAIL_M = 100.0
 _LEAD_M = 80.0
 _DS = 0.5
+ROUTE_AHEAD_M = np.array([0.0, 10.0, 20.0, 40.0])  # observed route offset this far ahead of the preview point
+
+
+@dataclass(frozen=True)
+class LaneChangeFrame(Frame):
+    route_offset_ahead: np.ndarray  # (N, 4) the route ROUTE_AHEAD_M ahead of the preview point, lateral to the
+    # tractor's heading from its front axle centre (left +), m
 
 
 def pbs_lane_change_route(approach_m: float, length_m: float, offset_m: float, exit_m: float,
@@ -179,6 +188,22 @@ class LaneChangeTask(ArticTask):
     route_capacity = 1800
     requires_steerable_trailer_axles = True
     episode_metrics = ("rearward_amplification", "hsto_m")
+    frame_cls = LaneChangeFrame
+    observation_blocks = (
+        ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor speed"),
+        ObsBlock("yaw_rate", "U", "yaw_rate", 0.5, "rad/s", "yaw rate of each unit"),
+        ObsBlock("lateral_acceleration", "U", "lateral_acceleration", G, "m/s^2",
+                 "CG lateral acceleration of each unit", scale_text="/ g"),
+        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling"),
+        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+        ObsBlock("offtracking", "U - 1", "offtracking", 1.0, "m",
+                 "off-tracking of each trailing unit's rear end from the fifth-wheel path (inside +)", scale_text="/ 1 m"),
+        ObsBlock("trailer_steer", "S", "trailer_steer", "limits", "rad",
+                 "steer angle of each steered trailer axle", scale_text="/ its limit"),
+        ObsBlock("route_ahead", "4", "route_offset_ahead", 4.0, "m",
+                 "the route's lateral offset 0, 10, 20, 40 m ahead of the driver's preview point, relative to "
+                 "the tractor's front axle in its heading frame (left +)"),
+    )
 
     def setup(self):
         c = self.cfg
@@ -194,19 +219,13 @@ class LaneChangeTask(ArticTask):
         self.y_last_max = np.zeros(self.N)  # largest lateral position of the last axle, in the lane change's direction
         self.srt = np.zeros(self.N)
         self.weights = np.zeros((self.N, len(self.rrcu)))
-        self.prev_r = np.zeros(self.N)
         self.last_steer_axle_ay = np.zeros(self.N)
-        self.prev_ay = np.zeros((self.N, self.U))
         self._srt_cache: dict = {}
         self._tare = c["unladen_semitrailer"]
 
     @property
     def action_size(self):
         return len(self.trailer_steer_axles)
-
-    @property
-    def observation_size(self):
-        return 1 + 2 * self.U + 2 * self.C + (self.U - 1) + self.action_size + 4
 
     def default_route(self):
         c = self.cfg
@@ -265,9 +284,6 @@ class LaneChangeTask(ArticTask):
         self.peak[idx] = 0.0
         self.failed[idx] = False
         self.y_last_max[idx] = -np.inf
-        self.prev_r[idx] = self.state.vel[idx, 0, 2]
-        self.prev_ay[idx] = self.state.acc[idx, :, 1]
-        self.driver.steer(self.state, self.geo["axle"][:, 0])
 
     def reset_info(self, i):
         out = super().reset_info(i)
@@ -277,58 +293,43 @@ class LaneChangeTask(ArticTask):
         return out
 
     # -- stepping ----------------------------------------------------------------------------
+    def frame_fields(self, base, prev, reset):
+        st, proj = base["state"], base["preview"]
+        ahead = np.stack([self.routes.at(proj.s + d)[0] for d in ROUTE_AHEAD_M], axis=1)
+        c, s = np.cos(st.yaw[:, 0]), np.sin(st.yaw[:, 0])
+        rel = ahead - base["geo"]["axle"][:, 0][:, None, :]
+        return {"route_offset_ahead": -s[:, None] * rel[..., 0] + c[:, None] * rel[..., 1]}
+
     def apply_action(self, a):
-        delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
         drive, brake = self.driver.speed(self.state, self.ep["speed"])
         inputs = dyn.Inputs(np.zeros((self.N, self.A)), drive, brake)
-        inputs.steer[:, self.steer_axles_tractor] = delta[:, None]
+        inputs.steer[:, self.steer_axles_tractor] = self.frame.driver_steer[:, None]
         inputs.steer[:, self.trailer_steer_axles] = a * self.limits
         return inputs
 
-    def observe(self):
-        st = self.state
-        geo = self.geo  # geometry of the current state (set by every step and reset)
-        off = np.zeros((self.N, self.U - 1))
-        for i in range(1, self.U):
-            left, _, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
-            off[:, i - 1] = left * turn
-        proj = self.driver.last
-        ahead = np.stack([self.routes.at(proj.s + d)[0] for d in (0.0, 10.0, 20.0, 40.0)], axis=1)
-        c, s = np.cos(st.yaw[:, 0]), np.sin(st.yaw[:, 0])
-        rel = ahead - geo["axle"][:, 0][:, None, :]
-        lat_ahead = -s[:, None] * rel[..., 0] + c[:, None] * rel[..., 1]
-        steer = st.steer[:, self.trailer_steer_axles] / self.limits
-        art = dyn.articulation(st)
-        art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
-        return np.concatenate([st.vel[:, 0, :1] / 25.0, st.vel[:, :, 2] / 0.5, st.acc[:, :, 1] / G, art / 0.5,
-                               art_rate / 0.5, off, steer, lat_ahead / 4.0], axis=1)
-
-    def lateral_accelerations(self):
-        """(steer axle, rearmost roll-coupled unit) lateral accelerations at the middle of the last step, m/s^2."""
-        st = self.state
-        ay_mid = 0.5 * (st.acc[:, :, 1] + self.prev_ay)
-        r = st.vel[:, 0, 2]
-        a_steer = ay_mid[:, 0] + self.steer_x * (r - self.prev_r) / self.dt
+    def lateral_accelerations(self, prev, frame):
+        """(steer axle, rearmost roll-coupled unit) lateral accelerations at the middle of the step from frame
+        ``prev`` to ``frame``, m/s^2."""
+        ay_mid = 0.5 * (frame.lateral_acceleration + prev.lateral_acceleration)
+        a_steer = ay_mid[:, 0] + self.steer_x * (frame.yaw_rate[:, 0] - prev.yaw_rate[:, 0]) / self.dt
         a_rear = (self.weights * ay_mid[:, self.rrcu]).sum(axis=1)
-        self.prev_r = r.copy()
-        self.prev_ay = st.acc[:, :, 1].copy()
         return a_steer, a_rear
 
-    def evaluate(self, prev, info):
+    def evaluate(self, prev, frame, info):
         c = self.cfg
-        a_steer, a_rear = self.lateral_accelerations()
+        a_steer, a_rear = self.lateral_accelerations(prev, frame)
         self.last_steer_axle_ay = a_steer
         self.peak[:, 1] = np.maximum(self.peak[:, 1], np.abs(a_rear))
         excess = np.maximum(np.abs(a_rear) - np.maximum(self.peak[:, 0], np.abs(a_steer)), 0.0) / G
         self.peak[:, 0] = np.maximum(self.peak[:, 0], np.abs(a_steer))
         side = np.sign(self.ep["offset"])
-        self.y_last_max = np.maximum(self.y_last_max, side * self.geo["axle"][:, self.last_axle, 1])
-        y_steer = side * self.geo["axle"][:, 0, 1]
-        hsto = np.maximum(self.y_last_max - y_steer, 0.0)
-        fail = info["jackknife"] | info["rollover"]
+        axle_y = frame.geo["axle"][..., 1]
+        self.y_last_max = np.maximum(self.y_last_max, side * axle_y[:, self.last_axle])
+        hsto = np.maximum(self.y_last_max - side * axle_y[:, 0], 0.0)
+        fail = frame.jackknife | frame.rollover.any(axis=1)
         self.failed |= fail
-        steer = self.state.steer[:, self.trailer_steer_axles] / self.limits
-        reward = (-c["reward_offtracking"] * (info["offtracking_m"] ** 2).sum(axis=1)
+        steer = frame.trailer_steer / self.limits
+        reward = (-c["reward_offtracking"] * (frame.offtracking ** 2).sum(axis=1)
                   - c["reward_amplification"] * excess ** 2
                   - c["reward_effort"] * np.mean(np.square(steer), axis=-1)
                   + np.where(fail, c["reward_failure"], 0.0))
@@ -339,7 +340,7 @@ class LaneChangeTask(ArticTask):
         info["steer_axle_peak_g"] = self.peak[:, 0] / G
         info["srt_g"] = self.srt.copy()
         info["ra_limit"] = ra_limit
-        done = self.driver.front_s() >= self.routes.length
+        done = frame.front_s >= self.routes.length
         success = ~self.failed & (ra <= ra_limit) & (hsto <= c["hsto_limit_m"])
         return reward, fail | done, success
 

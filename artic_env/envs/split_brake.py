@@ -40,6 +40,7 @@ rear end beyond ``lane_half_width_m``, jack-knife, rollover. Truncated after 400
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -47,37 +48,52 @@ from .. import dynamics as dyn
 from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, ArticTask
+from .frame import Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
+
+
+@dataclass(frozen=True)
+class SplitBrakeFrame(Frame):
+    brake_t0: np.ndarray  # (N,) time the driver started braking, s (NaN before)
+    held_steer: np.ndarray  # (N,) the steer angle the driver holds from then on, rad
+    pedal: np.ndarray  # (N,) the driver's brake level from this state (applied in the next step), 0..1
+
+    @property
+    def braking(self) -> np.ndarray:
+        return ~np.isnan(self.brake_t0)
 
 
 class SplitBrakeTask(ArticTask):
     env_id = "ArticSplitBrake-v0"
     route_capacity = 1800
+    frame_cls = SplitBrakeFrame
+    observation_blocks = (
+        ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor longitudinal speed"),
+        ObsBlock("lateral_speed", "1", "lateral_speed", 2.0, "m/s", "tractor lateral speed"),
+        ObsBlock("yaw_rate", "U", "yaw_rate", 0.5, "rad/s", "yaw rate of each unit"),
+        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling"),
+        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+        ObsBlock("wheel_slip", "2A", "wheel_slip", 1.0, "", "slip of every wheel (axle by axle, left then right), "
+                 "(omega R - u) / max(u, 0.5 m/s): -1 locked", clip=1.5),
+        ObsBlock("lane_error", "1", "lane_error", "lane_half_width_m", "m",
+                 "lateral error of the driver's preview point from the lane centre (left +)"),
+        ObsBlock("heading_error", "1", "heading_error", 0.2, "rad",
+                 "route heading at the preview point minus the tractor's yaw"),
+        ObsBlock("brake_demand", "1", "pedal", 1.0, "", "the driver's brake level (0..1) from this state"),
+        ObsBlock("acceleration", "2", "tractor_acceleration", G, "m/s^2",
+                 "tractor longitudinal and lateral acceleration", scale_text="/ g"),
+    )
 
     def setup(self):
-        self.brake_t0 = np.full(self.N, np.nan)
-        self.pedal = np.zeros(self.N)
-        self.held = np.zeros(self.N)
         self.tractor_wheels = [(a, s) for a in range(self.A) if self.params.axle_unit[a] == 0 for s in (0, 1)]
         self.G = 2 * self.A  # every wheel is its own brake group here
-
-    @property
-    def obs_slices(self) -> dict:
-        sizes = [("speed", 2), ("yaw_rate", self.U), ("articulation", self.C), ("articulation_rate", self.C),
-                 ("group_slip", 2 * self.A), ("lane", 2), ("driver", 1), ("accel", 2)]
-        out, k = {}, 0
-        for name, n in sizes:
-            out[name] = slice(k, k + n)
-            k += n
-        return out
 
     @property
     def action_size(self):
         return 1 + 2 * self.A
 
-    @property
-    def observation_size(self):
-        return 2 + self.U + 2 * self.C + 2 * self.A + 2 + 1 + 2
+    def dims(self):
+        return {**super().dims(), "G": self.G}
 
     def default_route(self):
         return Route([{"straight": {"length_m": 500.0}}], ds=0.5, tail_m=100.0, lead_m=80.0)
@@ -104,9 +120,6 @@ class SplitBrakeTask(ArticTask):
         return self._route
 
     def on_reset(self, idx):
-        self.brake_t0[idx] = np.nan
-        self.pedal[idx] = 0.0
-        self.driver.steer(self.state, self.geo["axle"][:, 0])
         # brake factor of every wheel: the episode's weak tractor wheel brakes ``imbalance`` less
         self.factor = np.ones((self.N, self.A, 2))
         w = self.ep["wheel"].astype(np.int64)
@@ -118,49 +131,47 @@ class SplitBrakeTask(ArticTask):
         return {"speed_kmh": float(self.state.vel[i, 0, 0] * 3.6), "mu": float(self.ep["mu"][i]),
                 "mu_right": float(self.ep["mu_right"][i]), "imbalance": float(self.ep["imbalance"][i])}
 
+    def frame_fields(self, base, prev, reset):
+        st, c = base["state"], self.cfg
+        # from where the front axle passes brake_at_m the driver brakes (ramp to brake_level in brake_ramp_s)
+        # and holds the steering wheel where it is
+        if prev is None:
+            t0, held = np.full(self.N, np.nan), np.zeros(self.N)
+        else:
+            t0, held = np.where(reset, np.nan, prev.brake_t0), prev.held_steer
+        start = np.isnan(t0) & (base["front_s"] >= self.ep["brake_at_m"])
+        t0 = np.where(start, st.t, t0)
+        held = np.where(start, st.steer[:, self.steer_axles_tractor[0]], held)
+        braking = ~np.isnan(t0)
+        pedal = np.where(braking, c["brake_level"] * np.clip((st.t - np.where(braking, t0, 0.0)) / c["brake_ramp_s"],
+                                                             0, 1), 0.0)
+        return {"brake_t0": t0, "held_steer": held, "pedal": pedal}
+
     def apply_action(self, a):
-        st, p, c = self.state, self.params, self.cfg
-        delta, proj = self.driver.steer(st, self.geo["axle"][:, 0])
-        s_front = self.driver.front_s(proj)
-        start = np.isnan(self.brake_t0) & (s_front >= self.ep["brake_at_m"])
-        self.brake_t0[start] = st.t[start]
-        self.held[start] = st.steer[start, self.steer_axles_tractor[0]]
-        braking = ~np.isnan(self.brake_t0)
-        self.pedal = np.where(braking, c["brake_level"] * np.clip((st.t - np.where(braking, self.brake_t0, 0.0))
-                                                                  / c["brake_ramp_s"], 0, 1), 0.0)
-        steer = np.where(braking, self.held, delta) + a[:, 0] * math.radians(c["steer_correction_max_deg"])
+        st, p, c, f = self.state, self.params, self.cfg, self.frame
+        braking = f.braking
+        steer = np.where(braking, f.held_steer, f.driver_steer) + a[:, 0] * math.radians(c["steer_correction_max_deg"])
         inputs = dyn.Inputs.zeros(p)
         inputs.steer[:, self.steer_axles_tractor] = steer[:, None]
         mod = np.clip(1.0 + a[:, 1:], 0.0, 1.0).reshape(self.N, self.A, 2)
-        demand = self.pedal[:, None, None] * p.axle_field("tbmax")[:, :, None] * self.factor * mod
+        demand = f.pedal[:, None, None] * p.axle_field("tbmax")[:, :, None] * self.factor * mod
         drive, service = self.driver.speed(st, self.ep["speed"])
         inputs.brake[:] = np.where(braking[:, None, None], demand, service)
         inputs.drive[:] = np.where(braking, 0.0, drive)
         return inputs
 
-    def observe(self):
-        st = self.state
-        lat, herr, _ = self.route_errors()
-        art = dyn.articulation(st)
-        art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
-        slip = np.clip(st.tyre[..., dyn.T_SLIP].reshape(self.N, -1), -1.5, 1.5)
-        return np.concatenate([st.vel[:, 0, :1] / 25.0, st.vel[:, 0, 1:2] / 2.0, st.vel[:, :, 2] / 0.5, art / 0.5,
-                               art_rate / 0.5, slip, (lat / self.cfg["lane_half_width_m"])[:, None],
-                               (herr / 0.2)[:, None], self.pedal[:, None], st.acc[:, 0, :] / G], axis=1)
-
-    def evaluate(self, prev, info):
+    def evaluate(self, prev, frame, info):
         c = self.cfg
         half = c["lane_half_width_m"]
-        fail = self.lane_failures(info)
-        braking = ~np.isnan(self.brake_t0)
-        success = braking & (self.state.vel[:, 0, 0] * 3.6 < c["success_speed_kmh"]) & (fail == 0)
-        du = np.maximum(prev.vel[:, 0, 0] - self.state.vel[:, 0, 0], 0.0)
-        reward = (c["reward_speed"] * du - c["reward_lane"] * (info["lane_error_m"] / half) ** 2
+        fail = self.lane_failures(frame, info)
+        braking = prev.braking  # the driver braked during this step
+        success = braking & (frame.speed * 3.6 < c["success_speed_kmh"]) & (fail == 0)
+        du = np.maximum(prev.speed - frame.speed, 0.0)
+        reward = (c["reward_speed"] * du - c["reward_lane"] * (frame.lane_error / half) ** 2
                   - np.where(braking, c["reward_time"], 0.0)
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
         info["failure"] = FAILURE_NAMES[fail]
-        s_front = self.driver.front_s()
-        info["stop_distance_m"] = np.where(success, s_front - self.ep["brake_at_m"], -1.0)  # -1 until stopped
+        info["stop_distance_m"] = np.where(success, frame.front_s - self.ep["brake_at_m"], -1.0)  # -1 until stopped
         return reward, (fail > 0) | success, success
 
 

@@ -50,16 +50,23 @@ runs seed 000's 6-DOF model.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import dynamics as dyn
-from ..dynamics.common import wrap_angle
 from ..roads import Route
 from .base import ArticTask
+from .frame import Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
 
 ROUTE_KINDS = ("roundabout", "pbs-turn", "s-bend", "random")
+CURVATURE_AHEAD_M = np.array([0.0, 5.0, 10.0, 20.0])  # observed curvature this far ahead of the front axle
+
+
+@dataclass(frozen=True)
+class TrailerSteerFrame(Frame):
+    curvature_ahead: np.ndarray  # (N, 4) route curvature CURVATURE_AHEAD_M ahead of the tractor's front axle, 1/m
 
 
 class TrailerSteerTask(ArticTask):
@@ -67,6 +74,21 @@ class TrailerSteerTask(ArticTask):
     route_capacity = 2000
     requires_steerable_trailer_axles = True
     episode_metrics = ("route_progress",)
+    frame_cls = TrailerSteerFrame
+    observation_blocks = (
+        ObsBlock("speed", "1", "speed", 5.0, "m/s", "tractor speed"),
+        ObsBlock("tractor_yaw_rate", "1", "yaw_rate", 0.5, "rad/s", "tractor yaw rate", index=0),
+        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling"),
+        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+        ObsBlock("offtracking", "U - 1", "offtracking", 1.0, "m",
+                 "off-tracking of each trailing unit's rear end from the fifth-wheel path (inside +)", scale_text="/ 1 m"),
+        ObsBlock("path_heading_error", "U - 1", "trail_heading_error", 0.5, "rad",
+                 "heading of that path at the rear end minus the unit's yaw"),
+        ObsBlock("trailer_steer", "S", "trailer_steer", "limits", "rad",
+                 "current steer angle of each steered trailer axle", scale_text="/ its limit"),
+        ObsBlock("curvature_ahead", "4", "curvature_ahead", 1.0, "1/m",
+                 "route curvature 0, 5, 10, 20 m ahead of the tractor's front axle", gain=10.0),
+    )
 
     def setup(self):
         bad = [r for r in self.cfg["routes"] if r not in ROUTE_KINDS]
@@ -78,10 +100,6 @@ class TrailerSteerTask(ArticTask):
     @property
     def action_size(self):
         return len(self.trailer_steer_axles)
-
-    @property
-    def observation_size(self):
-        return 2 + 2 * self.C + 2 * (self.U - 1) + self.action_size + 4
 
     def default_route(self):
         return Route([{"straight": {"length_m": 20.0}}, {"arc": {"radius_m": 15.0, "angle_deg": 90.0}}],
@@ -119,45 +137,29 @@ class TrailerSteerTask(ArticTask):
 
     def on_reset(self, idx):
         self.failed[idx] = False
-        self.driver.steer(self.state, self.geo["axle"][:, 0])
+
+    def frame_fields(self, base, prev, reset):
+        s = base["front_s"][:, None] + CURVATURE_AHEAD_M[None, :]
+        return {"curvature_ahead": self.routes.curvature_at(s, base["preview"].index)}
 
     def apply_action(self, a):
-        delta, _ = self.driver.steer(self.state, self.geo["axle"][:, 0])
         drive, brake = self.driver.speed(self.state, self.ep["speed"])
         inputs = dyn.Inputs(np.zeros((self.N, self.A)), drive, brake)
-        inputs.steer[:, self.steer_axles_tractor] = delta[:, None]
+        inputs.steer[:, self.steer_axles_tractor] = self.frame.driver_steer[:, None]
         inputs.steer[:, self.trailer_steer_axles] = a * self.limits
         return inputs
 
-    def observe(self):
-        st = self.state
-        geo = self.geo  # geometry of the current state (set by every step and reset)
-        off = np.zeros((self.N, self.U - 1))
-        hd = np.zeros((self.N, self.U - 1))
-        for i in range(1, self.U):
-            left, heading, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], self._reset_flags)
-            off[:, i - 1] = left * turn
-            hd[:, i - 1] = wrap_angle(heading - st.yaw[:, i])
-        proj = self.driver.last
-        s_front = self.driver.front_s(proj)
-        curv = self.routes.curvature_at(s_front[:, None] + np.array([0.0, 5.0, 10.0, 20.0])[None, :], proj.index)
-        art = dyn.articulation(st)
-        art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
-        return np.concatenate([st.vel[:, 0, :1] / 5.0, st.vel[:, 0, 2:3] / 0.5, art / 0.5, art_rate / 0.5, off,
-                               hd / 0.5, st.steer[:, self.trailer_steer_axles] / self.limits, curv * 10.0], axis=1)
-
-    def evaluate(self, prev, info):
+    def evaluate(self, prev, frame, info):
         c = self.cfg
-        off = np.abs(info["offtracking_m"]).sum(axis=1)
-        fail = info["jackknife"] | info["rollover"]
-        s_front = self.driver.front_s()
-        at_end = s_front >= self.routes.length
-        a = self.state.steer[:, self.trailer_steer_axles] / self.limits
+        off = np.abs(frame.offtracking).sum(axis=1)
+        fail = frame.jackknife | frame.rollover.any(axis=1)
+        at_end = frame.front_s >= self.routes.length
+        a = frame.trailer_steer / self.limits
         reward = -c["reward_offtracking"] * off - c["reward_effort"] * (a ** 2).mean(axis=1) \
             + np.where(fail, c["reward_failure"], 0.0)
         self.failed |= fail
         success = ~self.failed & (info["max_offtracking_m"] <= c["success_offtracking_m"])
-        info["route_progress"] = np.clip(s_front / self.routes.length, 0.0, 1.0)
+        info["route_progress"] = np.clip(frame.front_s / self.routes.length, 0.0, 1.0)
         return reward, fail | at_end, success
 
 

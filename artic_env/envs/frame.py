@@ -1,0 +1,238 @@
+"""The per-step frame and the named observation blocks of the artic-env environments.
+
+**Frame.** After every step (and at reset) :class:`~artic_env.envs.base.ArticTask` computes, once, everything
+the environment derives from the new state: geometry, the route projection of the driver's preview point, the
+lane and heading errors, every unit's offset from the lane, the off-tracking from the fifth-wheel path,
+articulation, the driver's next command, and each environment's own quantities. They go into one immutable
+:class:`Frame` (a frozen dataclass of arrays, environment index first; task modules subclass it with their own
+fields). Observation, reward, termination and info read only from frames, and the driver's next command is the
+frame's, so nothing the agent sees lags the state it describes.
+
+**Observation blocks.** Each environment declares its observation as a tuple of :class:`ObsBlock`: a name, a
+size written in the vehicle's dimensions (``"U"``, ``"C - 1"``, ``"2A"``: U units, C couplings, A axles, S
+steered trailer axles, and what the task adds, e.g. G brake groups), the frame field it shows, the scale it is
+divided by and a description. The observation space, the slices, ``observe``, the docstring table and the
+controllers' de-normalisation (``ArticTask.obs_value``) all derive from that declaration; the observation's size
+is never counted by hand.
+"""
+from __future__ import annotations
+
+import ast
+import dataclasses
+from dataclasses import dataclass, fields
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ..dynamics import State
+from ..roads import Projection
+
+
+def _frozen(x):
+    """A read-only view of an array (the frame's arrays cannot be written through)."""
+    if isinstance(x, np.ndarray):
+        v = x.view()
+        v.flags.writeable = False
+        return v
+    return x
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Everything derived from one state of N environments (arrays (N, ...), SI units, read-only).
+
+    ``state`` is the state the frame describes (not copied: a new State comes out of every step, and a reset
+    copies the state before writing into it). Task modules subclass this with the quantities of their own
+    observation, reward and termination."""
+
+    state: State
+    reset: np.ndarray  # (N,) bool: the environment's episode started in this frame
+    geo: Mapping[str, np.ndarray]  # dynamics.geometry: cg, front, rear (N, U, 2), hitch (N, C, 2), axle (N, A, 2)
+    preview: Projection  # route projection of the driver's preview point (front axle centre + preview_m ahead)
+    front_s: np.ndarray  # (N,) distance along the route of the tractor's front axle centre, m
+    lane_error: np.ndarray  # (N,) lateral offset of the preview point from the route, positive left, m
+    heading_error: np.ndarray  # (N,) route heading at the preview point minus the tractor's yaw, wrapped, rad
+    unit_lane_error: np.ndarray  # (N, 2U) lateral offset from the route of unit 0's CG, rear end, unit 1's CG, ...
+    unit_route_index: np.ndarray  # (N, 2U) route segment nearest each of those points
+    speed: np.ndarray  # (N,) tractor longitudinal speed, m/s
+    lateral_speed: np.ndarray  # (N,) tractor lateral speed, m/s
+    yaw_rate: np.ndarray  # (N, U) rad/s
+    lateral_acceleration: np.ndarray  # (N, U) CG lateral acceleration of each unit, body frame, m/s^2
+    tractor_acceleration: np.ndarray  # (N, 2) tractor CG longitudinal and lateral acceleration, m/s^2
+    articulation: np.ndarray  # (N, C) leading unit's yaw minus the trailing unit's, wrapped, rad
+    articulation_rate: np.ndarray  # (N, C) rad/s
+    wheel_slip: np.ndarray  # (N, 2A) longitudinal slip of every wheel, axle by axle, left then right
+    trailer_steer: np.ndarray  # (N, S) road-wheel angle of each steerable trailer axle, rad
+    offtracking: np.ndarray  # (N, U - 1) each trailing unit's rear end from the fifth-wheel path, inside +, m
+    trail_heading_error: np.ndarray  # (N, U - 1) heading of that path at the rear end minus the unit's yaw, rad
+    jackknife: np.ndarray  # (N,) bool: some |articulation| beyond the task's jackknife_deg
+    rollover: np.ndarray  # (N, U) bool: every wheel of one side of the unit lifted
+    ltr: np.ndarray  # (N, U) signed load transfer ratio
+    driver_steer: np.ndarray  # (N,) the driver's front steer command from this state (applied in the next step), rad
+
+    @classmethod
+    def make(cls, **values) -> "Frame":
+        """Build a frame, every array read-only (geometry and projection included)."""
+        out = {}
+        for k, v in values.items():
+            if isinstance(v, dict):
+                v = {kk: _frozen(vv) for kk, vv in v.items()}
+            elif isinstance(v, Projection):
+                v = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
+            elif k != "state":
+                v = _frozen(v)
+            out[k] = v
+        return cls(**out)
+
+    def merge(self, other: "Frame", rows: np.ndarray) -> "Frame":
+        """This frame with environments ``rows`` (bool (N,)) taken from ``other`` (a partial reset); the state
+        is ``other``'s (it holds every environment)."""
+        def pick(a, b):
+            if isinstance(a, np.ndarray):
+                m = rows.reshape((-1,) + (1,) * (a.ndim - 1))
+                return np.where(m, b, a)
+            if isinstance(a, dict):
+                return {k: pick(a[k], b[k]) for k in a}
+            if isinstance(a, Projection):
+                return Projection(*(pick(getattr(a, f.name), getattr(b, f.name)) for f in fields(a)))
+            return b
+        return type(self).make(**{f.name: other.state if f.name == "state" else
+                                  pick(getattr(self, f.name), getattr(other, f.name)) for f in fields(self)})
+
+
+# -- observation blocks ---------------------------------------------------------------------------
+_ALLOWED = (ast.Expression, ast.BinOp, ast.Add, ast.Sub, ast.Mult, ast.Constant, ast.Name, ast.Load)
+
+
+def _linear(expr: str) -> dict:
+    """A size expression as a linear form {symbol or "": coefficient}: "2U - 1" -> {"U": 2, "": -1}."""
+    text = expr.replace(" ", "")
+    # "2A" means 2 * A: insert the multiplication between a digit and a letter
+    spaced = "".join(c + ("*" if c.isdigit() and i + 1 < len(text) and text[i + 1].isalpha() else "")
+                     for i, c in enumerate(text))
+    tree = ast.parse(spaced, mode="eval")
+    for node in ast.walk(tree):
+        if not isinstance(node, _ALLOWED) or (isinstance(node, ast.Constant) and not isinstance(node.value, int)):
+            raise ValueError(f"observation block size {expr!r}: only integers, dimension names, +, - and *")
+
+    def ev(n) -> dict:
+        if isinstance(n, ast.Expression):
+            return ev(n.body)
+        if isinstance(n, ast.Constant):
+            return {"": n.value}
+        if isinstance(n, ast.Name):
+            return {n.id: 1}
+        a, b = ev(n.left), ev(n.right)
+        if isinstance(n.op, ast.Mult):
+            if set(a) == {""}:
+                return {k: a[""] * v for k, v in b.items()}
+            if set(b) == {""}:
+                return {k: b[""] * v for k, v in a.items()}
+            raise ValueError(f"observation block size {expr!r}: not linear in the dimensions")
+        sign = 1 if isinstance(n.op, ast.Add) else -1
+        out = dict(a)
+        for k, v in b.items():
+            out[k] = out.get(k, 0) + sign * v
+        return out
+    return {k: v for k, v in ev(tree).items() if v != 0}
+
+
+def block_size(expr: str, dims: Mapping[str, int]) -> int:
+    """The size of a block for a vehicle's dimensions ``dims`` (e.g. {"U": 2, "C": 1, ...})."""
+    form = _linear(expr)
+    missing = [k for k in form if k and k not in dims]
+    if missing:
+        raise ValueError(f"observation block size {expr!r}: unknown dimension(s) {missing}; known: {sorted(dims)}")
+    n = sum(v * (dims[k] if k else 1) for k, v in form.items())
+    if n < 0:
+        raise ValueError(f"observation block size {expr!r} is negative for {dict(dims)}")
+    return int(n)
+
+
+def size_formula(blocks: Sequence["ObsBlock"]) -> str:
+    """The observation size as a formula in the dimensions, like terms collected: "n = 3U + 2C + S + 4"."""
+    total: dict = {}
+    for b in blocks:
+        for k, v in _linear(b.size).items():
+            total[k] = total.get(k, 0) + v
+    terms = [(k, v) for k, v in sorted(total.items(), key=lambda kv: (kv[0] == "", kv[0])) if v]
+    text = ""
+    for k, v in terms:
+        mag = abs(v)
+        t = (str(mag) if k == "" else (k if mag == 1 else f"{mag}{k}"))
+        text += (t if not text and v > 0 else (f" + {t}" if v > 0 else (f" - {t}" if text else f"-{t}")))
+    return "n = " + (text or "0")
+
+
+@dataclass(frozen=True)
+class ObsBlock:
+    """One named block of an observation: ``source`` (a field of the task's frame, (N,) or (N, k), in
+    ``unit``; with ``index``, only that entry of its last axis) divided by ``scale`` (or, for a small quantity, times ``gain``), then clipped to +-``clip``
+    if given.
+
+    ``size`` is written in the vehicle's dimensions (see the module docstring). ``scale`` is a number (in
+    ``unit``), or the name of a key of the environment's config (``"lane_half_width_m"``), or the name of a
+    task attribute holding per-entry scales (e.g. ``"limits"``, each steered axle's limit; then ``scale_text``
+    says what it is)."""
+
+    name: str
+    size: str
+    source: str
+    scale: float | str
+    unit: str
+    description: str
+    clip: float | None = None
+    scale_text: str = ""
+    gain: float | None = None
+    index: int | None = None
+
+    def __post_init__(self):
+        _linear(self.size)  # a malformed size is an error where the block is declared
+        if isinstance(self.scale, (int, float)) and not self.scale > 0:
+            raise ValueError(f"observation block {self.name!r}: scale must be positive, got {self.scale!r}")
+        if self.gain is not None and (self.scale != 1.0 or not self.gain > 0):
+            raise ValueError(f"observation block {self.name!r}: a positive gain replaces the scale (leave scale 1)")
+
+    def normalisation(self, config_keys=()) -> str:
+        """The table's normalisation column."""
+        clip = f", clipped to +-{self.clip:g}" if self.clip is not None else ""
+        if self.gain is not None:
+            text = f"x {self.gain:g} {self.unit[2:] if self.unit.startswith('1/') else '/ ' + self.unit}"
+        elif isinstance(self.scale, str):
+            text = self.scale_text or (f"/ ``{self.scale}``" if self.scale in config_keys else f"/ {self.scale}")
+        elif self.scale == 1.0:
+            text = "as is"
+        else:
+            text = f"/ {self.scale:g} {self.unit}".rstrip()
+        return text + clip
+
+
+def observation_table(blocks: Sequence[ObsBlock], config_keys=()) -> str:
+    """The docstring's observation table, generated from the blocks (``tests`` check each env's docstring
+    contains it; ``python -m artic_env.envs.frame`` prints every env's)."""
+    rows = ["| entries | block | observation | normalisation |", "|---|---|---|---|"]
+    for b in blocks:
+        rows.append(f"| {b.size} | ``{b.name}`` | {b.description} | {b.normalisation(config_keys)} |")
+    return "\n".join(rows)
+
+
+def observation_section(task_cls) -> str:
+    """Size formula and table of a task class's observation, as they appear in its module docstring."""
+    from .base import load_env_config
+    keys = set(load_env_config(task_cls.env_id)["params"])
+    blocks = task_cls.observation_blocks
+    return f"{size_formula(blocks)}:\n\n{observation_table(blocks, keys)}"
+
+
+def replace_block(blocks: Sequence[ObsBlock], name: str, **changes: Any) -> tuple:
+    """``blocks`` with block ``name`` changed (``dataclasses.replace``), e.g. a different scale."""
+    if name not in [b.name for b in blocks]:
+        raise KeyError(f"no observation block {name!r}; blocks: {[b.name for b in blocks]}")
+    return tuple(dataclasses.replace(b, **changes) if b.name == name else b for b in blocks)
+
+
+if __name__ == "__main__":  # print every environment's observation section (to paste into its docstring)
+    from . import brake_bend, lane_change, split_brake, trailer_steer
+    for mod, cls in ((brake_bend, brake_bend.BrakeBendTask), (split_brake, split_brake.SplitBrakeTask),
+                     (trailer_steer, trailer_steer.TrailerSteerTask), (lane_change, lane_change.LaneChangeTask)):
+        print(f"## {cls.env_id}\n{observation_section(cls)}\n")
