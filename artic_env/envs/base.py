@@ -87,6 +87,8 @@ class ArticTask:
     episode_metrics: tuple[str, ...] = ()
     # the frame class (a subclass of Frame with the task's own fields, filled by ``frame_fields``)
     frame_cls: type = Frame
+    # the frame carries every unit's offset from the lane (Frame.unit_lane_error; None where not needed)
+    frame_unit_lane_errors: bool = False
     # the observation, block by block (sizes in the dimensions of ``dims``)
     observation_blocks: tuple[ObsBlock, ...] = ()
 
@@ -299,17 +301,20 @@ class ArticTask:
         pts = d.preview_point(st, geo["axle"][:, 0])
         proj = self.routes.project_tracked(pts, None if prev is None else prev.preview.index.copy(), search,
                                            back=d.window_back, ahead=d.window_ahead)
-        unit_pts = np.empty((self.N, 2 * self.U, 2))
-        unit_pts[:, 0::2] = geo["cg"]
-        unit_pts[:, 1::2] = geo["rear"]
-        unit_lat, unit_idx = self.routes.lateral_many(
-            unit_pts, None if prev is None else prev.unit_route_index.copy(), search)
+        unit_lat = unit_idx = None
+        if self.frame_unit_lane_errors:
+            unit_pts = np.empty((self.N, 2 * self.U, 2))
+            unit_pts[:, 0::2] = geo["cg"]
+            unit_pts[:, 1::2] = geo["rear"]
+            unit_lat, unit_idx = self.routes.lateral_many(
+                unit_pts, None if prev is None else prev.unit_route_index.copy(), search)
         off = np.zeros((self.N, self.U - 1))
         trail_hd = np.zeros((self.N, self.U - 1))
         for i in range(1, self.U):
             left, heading, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], search)
             off[:, i - 1] = left * turn
-            trail_hd[:, i - 1] = wrap_angle(heading - st.yaw[:, i])
+            trail_hd[:, i - 1] = heading
+        trail_hd = wrap_angle(trail_hd - st.yaw[:, 1:])
         art = dyn.articulation(st)
         base = dict(
             state=st, reset=reset.copy(), geo=geo, preview=proj, front_s=proj.s - d.gains.preview_m,
@@ -352,7 +357,8 @@ class ArticTask:
 
     def lane_failures(self, frame: Frame, info: dict) -> np.ndarray:
         """Failure code per environment (index into FAILURES): a jack-knife or rollover, else the tractor
-        leaving the lane, else a trailer leaving it first (trailer swing); 0 when none."""
+        leaving the lane, else a trailer leaving it first (trailer swing); 0 when none (needs
+        ``frame_unit_lane_errors``)."""
         out = np.abs(frame.unit_lane_error) > self.cfg["lane_half_width_m"]
         tractor_out = out[:, :2].any(axis=1)
         fail = np.zeros(self.N, np.int64)

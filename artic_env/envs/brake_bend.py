@@ -39,19 +39,29 @@ Zero action is the plain driver (no assistance beyond the vehicle's own ABS, whe
 out-of-range actions are clipped; NaN or infinite actions raise ValueError.
 
 ## Observation space
-``Box(-10, 10, (n,), float32)``, on-board signals only (no road friction, no brake factors):
+``Box(-10, 10, (n,), float32)``, on-board signals only (no road friction, no brake factors); G = U + 1 brake
+groups (the tractor's steer axles, its other axles, each trailing unit). Blocks in this order
+(``task.obs_slices[name]`` is where a block sits, ``task.obs_value(obs, name)`` undoes its scale). Every block
+describes the state just returned: the lane and heading errors and the curvature look-ahead come from that
+state's route projection, and the driver's brake level and steer command are those he derives from it (the
+next step applies them, with the agent's action).
 
-| index | observation | normalisation |
-|---|---|---|
-| 0, 1 | tractor longitudinal and lateral speed | / 25 m/s, / 2 m/s |
-| 2 .. U+1 | yaw rate of each unit | / 0.5 rad/s |
-| then C | articulation angle of each coupling | / 0.5 rad |
-| then C | articulation rate of each coupling | / 0.5 rad/s |
-| then G | mean wheel slip of each brake group, (omega R - u)/max(u, 0.5 m/s) | as is (-1 locked) |
-| then 2 | lateral error (left +) and heading error of the driver's preview point to the lane | / ``lane_half_width_m``, / 0.2 rad |
-| then 4 | route curvature 0, 10, 20, 40 m ahead of the driver's preview point | x 100 m |
-| then 2 | driver's brake demand (0..1) and steer angle | as is, / 0.2 rad |
-| then 2 | tractor longitudinal and lateral acceleration | / g |
+n = U + 2C + G + 12 (default vehicle ``tractor-semitrailer``: 19):
+
+| entries | block | observation | normalisation |
+|---|---|---|---|
+| 1 | ``speed`` | tractor longitudinal speed | / 25 m/s |
+| 1 | ``lateral_speed`` | tractor lateral speed | / 2 m/s |
+| U | ``yaw_rate`` | yaw rate of each unit | / 0.5 rad/s |
+| C | ``articulation`` | articulation angle of each coupling | / 0.5 rad |
+| C | ``articulation_rate`` | articulation rate of each coupling | / 0.5 rad/s |
+| G | ``group_slip`` | mean wheel slip of each brake group, (omega R - u) / max(u, 0.5 m/s): -1 locked | as is, clipped to +-1.5 |
+| 1 | ``lane_error`` | lateral error of the driver's preview point from the lane centre (left +) | / ``lane_half_width_m`` |
+| 1 | ``heading_error`` | route heading at the preview point minus the tractor's yaw | / 0.2 rad |
+| 4 | ``curvature_ahead`` | route curvature 0, 10, 20, 40 m ahead of the driver's preview point | x 100 m |
+| 1 | ``brake_demand`` | the driver's brake level (0..1) from this state | as is |
+| 1 | ``driver_steer`` | the driver's front steer command from this state | / 0.2 rad |
+| 2 | ``acceleration`` | tractor longitudinal and lateral acceleration | / g |
 
 ## Rewards
 Per step: ``reward_speed`` x speed shed (m/s), minus ``reward_lane`` x (lane error / half width)^2,
@@ -169,6 +179,7 @@ class BrakeBendTask(ArticTask):
     # episodes (stop_distance_m is reported separately, over successful stops)
     failure_kinds = ("jackknife", "trailer_swing", "plough_out", "rollover")
     episode_metrics = ("max_lateral_deviation_m",)
+    frame_unit_lane_errors = True  # lateral deviation / lane exits of every unit
     frame_cls = BrakeBendFrame
     observation_blocks = (
         ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor longitudinal speed"),

@@ -52,8 +52,9 @@ class Frame:
     front_s: np.ndarray  # (N,) distance along the route of the tractor's front axle centre, m
     lane_error: np.ndarray  # (N,) lateral offset of the preview point from the route, positive left, m
     heading_error: np.ndarray  # (N,) route heading at the preview point minus the tractor's yaw, wrapped, rad
-    unit_lane_error: np.ndarray  # (N, 2U) lateral offset from the route of unit 0's CG, rear end, unit 1's CG, ...
-    unit_route_index: np.ndarray  # (N, 2U) route segment nearest each of those points
+    unit_lane_error: np.ndarray | None  # (N, 2U) lateral offset from the route of unit 0's CG, rear end, unit 1's
+    # CG, ..., m (None unless the task sets ``frame_unit_lane_errors``)
+    unit_route_index: np.ndarray | None  # (N, 2U) route segment nearest each of those points
     speed: np.ndarray  # (N,) tractor longitudinal speed, m/s
     lateral_speed: np.ndarray  # (N,) tractor lateral speed, m/s
     yaw_rate: np.ndarray  # (N, U) rad/s
@@ -72,17 +73,15 @@ class Frame:
 
     @classmethod
     def make(cls, **values) -> "Frame":
-        """Build a frame, every array read-only (geometry and projection included)."""
-        out = {}
+        """Build a frame, every array read-only (geometry and projection included; not the state's own)."""
         for k, v in values.items():
-            if isinstance(v, dict):
-                v = {kk: _frozen(vv) for kk, vv in v.items()}
-            elif isinstance(v, Projection):
-                v = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
-            elif k != "state":
-                v = _frozen(v)
-            out[k] = v
-        return cls(**out)
+            if type(v) is np.ndarray:
+                values[k] = _frozen(v)
+            elif type(v) is dict:
+                values[k] = {kk: _frozen(vv) for kk, vv in v.items()}
+            elif type(v) is Projection:
+                values[k] = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
+        return cls(**values)
 
     def merge(self, other: "Frame", rows: np.ndarray) -> "Frame":
         """This frame with environments ``rows`` (bool (N,)) taken from ``other`` (a partial reset); the state
@@ -155,7 +154,8 @@ def size_formula(blocks: Sequence["ObsBlock"]) -> str:
     for b in blocks:
         for k, v in _linear(b.size).items():
             total[k] = total.get(k, 0) + v
-    terms = [(k, v) for k, v in sorted(total.items(), key=lambda kv: (kv[0] == "", kv[0])) if v]
+    order = {k: i for i, k in enumerate("UCASG")}
+    terms = [(k, v) for k, v in sorted(total.items(), key=lambda kv: (kv[0] == "", order.get(kv[0], 9), kv[0])) if v]
     text = ""
     for k, v in terms:
         mag = abs(v)
@@ -196,10 +196,12 @@ class ObsBlock:
     def normalisation(self, config_keys=()) -> str:
         """The table's normalisation column."""
         clip = f", clipped to +-{self.clip:g}" if self.clip is not None else ""
-        if self.gain is not None:
+        if self.scale_text:
+            text = self.scale_text
+        elif self.gain is not None:
             text = f"x {self.gain:g} {self.unit[2:] if self.unit.startswith('1/') else '/ ' + self.unit}"
         elif isinstance(self.scale, str):
-            text = self.scale_text or (f"/ ``{self.scale}``" if self.scale in config_keys else f"/ {self.scale}")
+            text = f"/ ``{self.scale}``" if self.scale in config_keys else f"/ {self.scale}"
         elif self.scale == 1.0:
             text = "as is"
         else:
@@ -217,11 +219,14 @@ def observation_table(blocks: Sequence[ObsBlock], config_keys=()) -> str:
 
 
 def observation_section(task_cls) -> str:
-    """Size formula and table of a task class's observation, as they appear in its module docstring."""
+    """Size formula (with the default vehicle's size) and table of a task class's observation, as they appear
+    in its module docstring."""
     from .base import load_env_config
-    keys = set(load_env_config(task_cls.env_id)["params"])
+    params = load_env_config(task_cls.env_id)["params"]
     blocks = task_cls.observation_blocks
-    return f"{size_formula(blocks)}:\n\n{observation_table(blocks, keys)}"
+    n = task_cls(1).observation_size
+    return (f"{size_formula(blocks)} (default vehicle ``{params['vehicle']}``: {n}):\n\n"
+            f"{observation_table(blocks, set(params))}")
 
 
 def replace_block(blocks: Sequence[ObsBlock], name: str, **changes: Any) -> tuple:

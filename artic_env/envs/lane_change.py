@@ -53,19 +53,22 @@ raises both rearward amplification and off-tracking.
 ``Box(-1, 1, (n_steered_axles,))``: each steerable trailer or dolly axle's steer angle / its limit.
 
 ## Observation space
-``Box(-10, 10, (n,), float32)``, n = 1 + 2U + 2C + (U - 1) + n_steered_axles + 4 (U units, C couplings;
-A-triple: 42):
+``Box(-10, 10, (n,), float32)``; U units, C couplings, S steerable trailer and dolly axles. Blocks in this
+order (``task.obs_slices[name]`` is where a block sits, ``task.obs_value(obs, name)`` undoes its scale). The
+route look-ahead starts from the returned state's own route projection.
 
-| entries | quantity | scale |
-|---|---|---|
-| 1 | tractor speed | / 25 m/s |
-| U | yaw rate of each unit | / 0.5 rad/s |
-| U | CG lateral acceleration of each unit | / g |
-| C | articulation angle of each coupling | / 0.5 rad |
-| C | articulation rate of each coupling | / 0.5 rad/s |
-| U - 1 | off-tracking of each trailing unit's rear end from the fifth-wheel path | / 1 m |
-| n_steered_axles | steer angle of each steered trailer axle | / its limit |
-| 4 | the route's lateral offset 0, 10, 20, 40 m ahead of the driver's preview point, relative to the tractor's front axle in its heading frame | / 4 m |
+n = 3U + 2C + S + 4 (default vehicle ``a-triple``: 45):
+
+| entries | block | observation | normalisation |
+|---|---|---|---|
+| 1 | ``speed`` | tractor speed | / 25 m/s |
+| U | ``yaw_rate`` | yaw rate of each unit | / 0.5 rad/s |
+| U | ``lateral_acceleration`` | CG lateral acceleration of each unit | / g |
+| C | ``articulation`` | articulation angle of each coupling | / 0.5 rad |
+| C | ``articulation_rate`` | articulation rate of each coupling | / 0.5 rad/s |
+| U - 1 | ``offtracking`` | off-tracking of each trailing unit's rear end from the fifth-wheel path (inside +) | / 1 m |
+| S | ``trailer_steer`` | steer angle of each steered trailer axle | / its limit |
+| 4 | ``route_ahead`` | the route's lateral offset 0, 10, 20, 40 m ahead of the driver's preview point, relative to the tractor's front axle in its heading frame (left +) | / 4 m |
 
 ## Rewards
 Per step: - ``reward_offtracking`` x sum of squared off-tracking of the trailing units' rear ends from the

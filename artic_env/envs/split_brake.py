@@ -14,10 +14,26 @@ and modulates every wheel's brake.
 modulation, brake = demand x clip(1 + a, 0, 1). Zero action is the plain driver.
 
 ## Observation space
-``Box(-10, 10, (n,), float32)``: tractor speeds (/ 25, / 2 m/s), each unit's yaw rate (/ 0.5 rad/s),
-articulation angles and rates (/ 0.5), every wheel's slip (left and right per axle, as is), lateral and
-heading error to the lane (/ half width, / 0.2 rad), the brake demand (0..1), tractor accelerations (/ g).
-No road friction.
+``Box(-10, 10, (n,), float32)``, on-board signals only (no road friction); every wheel is its own brake group.
+Blocks in this order (``task.obs_slices[name]`` is where a block sits, ``task.obs_value(obs, name)`` undoes
+its scale). Every block describes the state just returned: the lane and heading errors come from that state's
+route projection, and the brake level is the one the driver derives from it (the next step applies it, with
+the agent's modulation).
+
+n = U + 2C + 2A + 7 (default vehicle ``tractor-semitrailer``: 21):
+
+| entries | block | observation | normalisation |
+|---|---|---|---|
+| 1 | ``speed`` | tractor longitudinal speed | / 25 m/s |
+| 1 | ``lateral_speed`` | tractor lateral speed | / 2 m/s |
+| U | ``yaw_rate`` | yaw rate of each unit | / 0.5 rad/s |
+| C | ``articulation`` | articulation angle of each coupling | / 0.5 rad |
+| C | ``articulation_rate`` | articulation rate of each coupling | / 0.5 rad/s |
+| 2A | ``wheel_slip`` | slip of every wheel (axle by axle, left then right), (omega R - u) / max(u, 0.5 m/s): -1 locked | as is, clipped to +-1.5 |
+| 1 | ``lane_error`` | lateral error of the driver's preview point from the lane centre (left +) | / ``lane_half_width_m`` |
+| 1 | ``heading_error`` | route heading at the preview point minus the tractor's yaw | / 0.2 rad |
+| 1 | ``brake_demand`` | the driver's brake level (0..1) from this state | as is |
+| 2 | ``acceleration`` | tractor longitudinal and lateral acceleration | / g |
 
 ## Rewards
 Per step: ``reward_speed`` x speed shed (m/s) - ``reward_lane`` x (lane error / half width)^2 -
@@ -66,6 +82,7 @@ class SplitBrakeFrame(Frame):
 class SplitBrakeTask(ArticTask):
     env_id = "ArticSplitBrake-v0"
     route_capacity = 1800
+    frame_unit_lane_errors = True  # lateral deviation / lane exits of every unit
     frame_cls = SplitBrakeFrame
     observation_blocks = (
         ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor longitudinal speed"),

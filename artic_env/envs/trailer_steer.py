@@ -14,16 +14,22 @@ refuses a vehicle without steerable trailer axles (``car-trailer``) with a Value
 16.7/16.7/23.5 deg for A-trailer axles). Zero is the unsteered trailer.
 
 ## Observation space
-``Box(-10, 10, (n,), float32)``:
+``Box(-10, 10, (n,), float32)``; S steerable trailer and dolly axles. Blocks in this order
+(``task.obs_slices[name]`` is where a block sits, ``task.obs_value(obs, name)`` undoes its scale). The
+curvature look-ahead starts from the returned state's own route projection.
 
-| block | observation | normalisation |
-|---|---|---|
-| 2 | tractor speed, tractor yaw rate | / 5 m/s, / 0.5 rad/s |
-| C, C | articulation angle and rate of each coupling | / 0.5 rad, / 0.5 rad/s |
-| U - 1 | off-tracking of each trailing unit's rear end from the fifth-wheel path (inside +) | / 1 m |
-| U - 1 | heading of that path at the rear end minus the unit's yaw | / 0.5 rad |
-| n_steered | current steer angle of each steered trailer axle | / its limit |
-| 4 | route curvature 0, 5, 10, 20 m ahead of the tractor's front axle | x 10 m |
+n = 2U + 2C + S + 4 (default vehicle ``tractor-semitrailer``: 13):
+
+| entries | block | observation | normalisation |
+|---|---|---|---|
+| 1 | ``speed`` | tractor speed | / 5 m/s |
+| 1 | ``tractor_yaw_rate`` | tractor yaw rate | / 0.5 rad/s |
+| C | ``articulation`` | articulation angle of each coupling | / 0.5 rad |
+| C | ``articulation_rate`` | articulation rate of each coupling | / 0.5 rad/s |
+| U - 1 | ``offtracking`` | off-tracking of each trailing unit's rear end from the fifth-wheel path (inside +) | / 1 m |
+| U - 1 | ``path_heading_error`` | heading of that path at the rear end minus the unit's yaw | / 0.5 rad |
+| S | ``trailer_steer`` | current steer angle of each steered trailer axle | / its limit |
+| 4 | ``curvature_ahead`` | route curvature 0, 5, 10, 20 m ahead of the tractor's front axle | x 10 m |
 
 ## Rewards
 Per step: minus ``reward_offtracking`` x the sum over trailing units of |off-tracking| (m), minus
