@@ -111,6 +111,7 @@ class ESC(EBS):
     # off the group concerned (with art_gain 4: 0.25 rad/s)
     LEAD_S = 0.5
     LANE_GAIN = 0.3  # steer correction per lane half-width of lateral error
+    STRAIGHT_YAW_RATE = 5e-10  # rad/s: the tie-break of the fold direction's sign
 
     def __init__(self, env, art_gain: float = 4.0, steer_gain: float = 2.0, **kw):
         super().__init__(env, **kw)
@@ -144,7 +145,9 @@ class ESC(EBS):
         if self.drive_groups or self.trailer_groups:
             rate = task.obs_value(obs, "articulation_rate")[:, 0] + self.LEAD_S * task.obs_value(obs, "articulation")[:, 0]
             fold = np.clip(self.art_gain * np.abs(rate), 0.0, 1.0)
-            jack = np.sign(rate) == np.sign(yaw_rate[:, 0] + 1e-9)  # the tractor turns further into the trailer
+            # the tractor turns further into the trailer (a tractor going straight, |r| below 5e-10 rad/s, counts
+            # as turning left)
+            jack = np.sign(rate) == np.sign(yaw_rate[:, 0] + self.STRAIGHT_YAW_RATE)
             d, t = self.drive_groups, self.trailer_groups
             m[:, d] = np.where(jack[:, None], m[:, d] * (1.0 - fold[:, None]), m[:, d])
             m[:, t] = np.where(jack[:, None], m[:, t], m[:, t] * (1.0 - fold[:, None]))
