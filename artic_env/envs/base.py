@@ -428,10 +428,13 @@ class ArticTask:
 
     def obs_value(self, obs: np.ndarray, name: str) -> np.ndarray:
         """Block ``name`` of observations ``obs`` (N, n) back in its unit (N, size): the declared scale undone
-        (an entry the block or the shell clipped stays at its limit)."""
+        (an entry the block or the shell clipped stays at its limit). Float32 observations stay float32 where
+        the scale is a single number."""
         for b, sl in self._layout:
             if b.name == name:
-                v = np.atleast_2d(np.asarray(obs, np.float64))[:, sl]
+                v = np.atleast_2d(np.asarray(obs))[:, sl]
+                if v.dtype.kind != "f":
+                    v = v.astype(np.float64)
                 return v / b.gain if b.gain is not None else v * self._scale(b, sl)
         raise KeyError(f"{self.env_id}: no observation block {name!r}; blocks: {list(self.obs_slices)}")
 

@@ -107,7 +107,8 @@ that folds most, with its *front* unit (the tractor for the first coupling) and 
 Truncated after ``max_episode_steps`` (400, 20 s). ``info['is_success']``, ``info['failure']`` (none,
 jackknife, trailer_swing, plough_out, rollover), ``info['yaw_departure_deg']`` (U,),
 ``info['lateral_deviation_m']`` and ``info['max_lateral_deviation_m']`` (largest over the units and
-over the episode so far), ``info['stop_distance_m']`` (at success, from where the driver braked; -1 before).
+over the episode so far), ``info['stop_distance_m']`` (at success, from where the driver braked; -1 before),
+``info['brake_level']`` (the driver's level applied during the step).
 ``reset`` returns the episode's parameters in its info (speed, mu, load fraction, radius, brake factors,
 working ABS per unit).
 
@@ -118,6 +119,10 @@ working ABS per unit).
 ``load_fractions=[1.0], load_probabilities=[1.0]``, ``tractor_abs_probability=1.0``.
 
 ## Version history
+- v0, issue 10: the observation, reward and info describe the state the step returned (the route projection of
+  the driver's preview point, and with it the lane and heading errors, the curvature look-ahead, the driver's
+  brake level and steer command and the stop distance, lagged one step before); layout and sizes unchanged, so
+  models trained before still load.
 - v0 (issue 9): the episode no longer ends at the first lane exit (1.75 m, before any articulation
   could grow: the plain driver never jack-knifed and EBS succeeded in 98-99 %) but at the Swedish PBS
   4 m deviation; failures are classified as jackknife / trailer_swing / plough_out / rollover by

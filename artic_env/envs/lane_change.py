@@ -96,6 +96,9 @@ RA (about 2.1); the reward's amplification term still asks for less.
 overridden. A vehicle without steerable trailer axles (``car-trailer``) is refused.
 
 ## Version history
+- v0, issue 10: the observation, reward and info describe the state the step returned (the route projection of
+  the driver's preview point, and with it the route look-ahead and the end-of-route test, lagged one step
+  before; episodes now end one step earlier); layout and sizes unchanged, so models trained before still load.
 - v0: first release (cosine lane change of 1.5-2.5 m/s^2 path acceleration, A-double default). Revised, id
   kept: the PBS single lane change at 0.4 Hz and 0.15 g, A-triple default with randomised payload and tyres,
   PBS rearward amplification and HSTO as success criteria (``info['max_offtracking_m']`` is still the largest

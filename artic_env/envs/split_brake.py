@@ -51,6 +51,9 @@ rear end beyond ``lane_half_width_m``, jack-knife, rollover. Truncated after 400
 ``configs/envs/ArticSplitBrake-v0.yaml`` can be overridden.
 
 ## Version history
+- v0, issue 10: the observation, reward and info describe the state the step returned (the route projection of
+  the driver's preview point, and with it the lane and heading errors, the brake level and the stop distance,
+  lagged one step before); layout and sizes unchanged, so models trained before still load.
 - v0: first release.
 """
 from __future__ import annotations

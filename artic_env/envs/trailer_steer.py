@@ -49,6 +49,9 @@ overrides from ``configs/envs/ArticTrailerSteer-v0.yaml`` (e.g. ``routes=["round
 runs seed 000's 6-DOF model.
 
 ## Version history
+- v0, issue 10: the observation, reward and info describe the state the step returned (the route projection of
+  the driver's preview point, and with it the curvature look-ahead and the end-of-route test, lagged one step
+  before; episodes now end one step earlier); layout and sizes unchanged, so models trained before still load.
 - v0: first release. Issue 9: the first semitrailer of ``a-double`` and ``a-triple`` steers too (seed 001:
   every trailing unit; three more actions), and the ``path-following`` controller handles any chain
   (``artic_env/control/trailer_steering.py``).
