@@ -20,7 +20,6 @@ import artic_env  # noqa: F401
 from artic_env import dynamics as dyn
 from artic_env.control.driver import Driver
 from artic_env.control.stability import EBS, ESC
-from artic_env.envs.base import ArticTask
 from artic_env.envs.brake_bend import BrakeBendTask
 from artic_env.envs.frame import ObsBlock, block_size, observation_section, replace_block, size_formula
 from artic_env.envs.lane_change import LaneChangeTask
@@ -195,7 +194,7 @@ def test_obs_value_undoes_each_blocks_scale(task_cls):
 def test_docstring_has_the_generated_observation_section(task_cls):
     mod = importlib.import_module(task_cls.__module__)
     section = observation_section(task_cls)
-    assert section in mod.__doc__, f"{task_cls.env_id}: regenerate with python -m artic_env.envs.frame:\n{section}"
+    assert section in mod.__doc__, f"{task_cls.env_id}: regenerate with artic_env.envs.frame.print_sections():\n{section}"
     # and the docstring is what gymnasium shows
     env_cls = next(v for k, v in vars(mod).items() if k.endswith("VectorEnv") and v.__module__ == mod.__name__)
     assert section in env_cls.__doc__

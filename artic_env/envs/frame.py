@@ -13,7 +13,12 @@ size written in the vehicle's dimensions (``"U"``, ``"C - 1"``, ``"2A"``: U unit
 steered trailer axles, and what the task adds, e.g. G brake groups), the frame field it shows, the scale it is
 divided by and a description. The observation space, the slices, ``observe``, the docstring table and the
 controllers' de-normalisation (``ArticTask.obs_value``) all derive from that declaration; the observation's size
-is never counted by hand.
+is never counted by hand. A declaration is data: for a vehicle it resolves to a gather plan (frame field, entry,
+slice, divisor, clip per block; ``ArticTask._layout`` and ``ArticTask._scale``) that a compiled kernel can run
+as well as ``ArticTask.observe`` does.
+
+``python -c "from artic_env.envs.frame import print_sections; print_sections()"`` prints each environment's
+observation section for its docstring (a test checks that every docstring contains its own).
 """
 from __future__ import annotations
 
@@ -211,7 +216,7 @@ class ObsBlock:
 
 def observation_table(blocks: Sequence[ObsBlock], config_keys=()) -> str:
     """The docstring's observation table, generated from the blocks (``tests`` check each env's docstring
-    contains it; ``python -m artic_env.envs.frame`` prints every env's)."""
+    contains it; ``print_sections()`` prints every env's)."""
     rows = ["| entries | block | observation | normalisation |", "|---|---|---|---|"]
     for b in blocks:
         rows.append(f"| {b.size} | ``{b.name}`` | {b.description} | {b.normalisation(config_keys)} |")
@@ -236,8 +241,9 @@ def replace_block(blocks: Sequence[ObsBlock], name: str, **changes: Any) -> tupl
     return tuple(dataclasses.replace(b, **changes) if b.name == name else b for b in blocks)
 
 
-if __name__ == "__main__":  # print every environment's observation section (to paste into its docstring)
+def print_sections() -> None:
+    """Print every environment's observation section (to paste into its module docstring)."""
     from . import brake_bend, lane_change, split_brake, trailer_steer
-    for mod, cls in ((brake_bend, brake_bend.BrakeBendTask), (split_brake, split_brake.SplitBrakeTask),
-                     (trailer_steer, trailer_steer.TrailerSteerTask), (lane_change, lane_change.LaneChangeTask)):
+    for cls in (brake_bend.BrakeBendTask, split_brake.SplitBrakeTask, trailer_steer.TrailerSteerTask,
+                lane_change.LaneChangeTask):
         print(f"## {cls.env_id}\n{observation_section(cls)}\n")
