@@ -214,6 +214,11 @@ def test_block_declarations_are_checked():
     with pytest.raises(ValueError, match="declared twice"):
         Twice(1)
 
+    class NoSuchField(BrakeBendTask):
+        observation_blocks = replace_block(BrakeBendTask.observation_blocks, "yaw_rate", source="yaw_rates")
+    with pytest.raises(ValueError, match="no field 'yaw_rates'"):
+        NoSuchField(1)
+
     class WrongSize(BrakeBendTask):
         observation_blocks = replace_block(BrakeBendTask.observation_blocks, "yaw_rate", size="C")
     t = WrongSize(1)

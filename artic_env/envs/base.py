@@ -23,6 +23,7 @@ keyword raises TypeError naming it.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
@@ -373,10 +374,14 @@ class ArticTask:
         """(block, slice) per observation block, for this vehicle (sizes from ``dims``); every block's scale
         checked once here (see ``_scale``)."""
         dims = self.dims()
+        known = {f.name for f in dataclasses.fields(self.frame_cls)}
         out, k = [], 0
         for b in self.observation_blocks:
             if b.name in [o.name for o, _ in out]:
                 raise ValueError(f"{self.env_id}: observation block {b.name!r} declared twice")
+            if b.source not in known:
+                raise ValueError(f"{self.env_id}: observation block {b.name!r}: {self.frame_cls.__name__} has no field "
+                                 f"{b.source!r}")
             n = block_size(b.size, dims)
             out.append((b, slice(k, k + n)))
             k += n
