@@ -23,11 +23,13 @@ from artic_env.control.stability import EBS, ESC
 from artic_env.envs.brake_bend import BrakeBendTask
 from artic_env.envs.frame import ObsBlock, block_size, observation_section, replace_block, size_formula
 from artic_env.envs.lane_change import LaneChangeTask
+from artic_env.envs.reverse import ReverseTask
 from artic_env.envs.shells import OBS_LIMIT
 from artic_env.envs.split_brake import SplitBrakeTask
 from artic_env.envs.trailer_steer import TrailerSteerTask
 
-TASKS = (BrakeBendTask, SplitBrakeTask, TrailerSteerTask, LaneChangeTask)
+TASKS = (BrakeBendTask, SplitBrakeTask, TrailerSteerTask, LaneChangeTask, ReverseTask)
+DRIVER_STEERED = TASKS[:4]  # the driver steers the tractor (in ArticReverse-v0 the agent does)
 VEHICLES = ("tractor-semitrailer", "b-double", "a-double", "a-triple", "car-trailer")
 # observation sizes of the layout before issue 10 (counted by hand then; the shipped models use these)
 OLD_SIZES = {
@@ -35,6 +37,7 @@ OLD_SIZES = {
     "ArticSplitBrake-v0": {"tractor-semitrailer": 21, "b-double": 32, "a-double": 39, "a-triple": 55, "car-trailer": 19},
     "ArticTrailerSteer-v0": {"tractor-semitrailer": 13, "b-double": 20, "a-double": 26, "a-triple": 39},
     "ArticLaneChange-v0": {"tractor-semitrailer": 15, "b-double": 23, "a-double": 30, "a-triple": 45},
+    "ArticReverse-v0": {"tractor-semitrailer": 9, "b-double": 11, "a-double": 13, "a-triple": 17, "car-trailer": 9},
 }
 MODELS = Path(__file__).resolve().parents[1] / "agents" / "models"
 
@@ -84,7 +87,7 @@ def test_observed_lane_error_heading_error_and_route_position_are_those_of_the_r
     assert lag > 1e-3, "the lateral error hardly moved: the test would not see a one-step lag"
 
 
-@pytest.mark.parametrize("task_cls", TASKS)
+@pytest.mark.parametrize("task_cls", DRIVER_STEERED)
 def test_the_drivers_next_command_is_derived_from_the_returned_state(task_cls):
     n = 2
     task = task_cls(n)
@@ -128,7 +131,7 @@ def test_vector_env_with_partial_resets_steps_like_single_envs(env_id, kw):
     """Autoreset of some environments (their frames rebuilt, the others' kept with their search hints):
     environment i still observes exactly what a single env seeded s + i does, episode after episode."""
     n, s = 4, 50
-    venv = gym.make_vec(env_id, num_envs=n, **kw)
+    venv = gym.make_vec(env_id, num_envs=n, autoreset_mode="same_step", **kw)  # reset in the step that ends
     vobs, _ = venv.reset(seed=s)
     singles = [gym.make(env_id, **kw) for _ in range(n)]
     sobs = np.stack([e.reset(seed=s + i)[0] for i, e in enumerate(singles)])

@@ -364,6 +364,7 @@ class ArticTask:
             start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
             si = dyn.initial_state(pi, speed=float(ep["speed"]), yaw=float(h0), x=start[0], y=start[1])
             self.state.assign(int(i), si)
+        self.on_reset(idx)
         self.driver.mass = self.params.total_mass()
         self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
         geo = dyn.geometry(self.state, self.params)
@@ -371,7 +372,6 @@ class ArticTask:
         self.steps[idx] = 0
         self.max_art[idx] = 0.0
         self.max_off[idx] = 0.0
-        self.on_reset(idx)
         if self.frame is None or mask.all():
             self.frame = self.build_frame(mask, geo)
         else:  # the other environments keep their frame (and the trail's search hints)
@@ -388,7 +388,9 @@ class ArticTask:
         return fz
 
     def on_reset(self, idx) -> None:
-        """Task-specific per-episode initialisation after the common reset (before the new frame is built)."""
+        """Task-specific per-episode initialisation of the environments ``idx``: called once their episode,
+        route, parameters and start state are in place (it may change them, e.g. a start pose of its own),
+        before the geometry, the trail and the new frame are built from them."""
 
     def reset_info(self, i: int) -> dict:
         """The info returned by reset for environment ``i`` (episode parameters, for evaluation)."""

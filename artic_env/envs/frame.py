@@ -243,7 +243,7 @@ def replace_block(blocks: Sequence[ObsBlock], name: str, **changes: Any) -> tupl
 
 def print_sections() -> None:
     """Print every environment's observation section (to paste into its module docstring)."""
-    from . import brake_bend, lane_change, split_brake, trailer_steer
+    from . import brake_bend, lane_change, reverse, split_brake, trailer_steer
     for cls in (brake_bend.BrakeBendTask, split_brake.SplitBrakeTask, trailer_steer.TrailerSteerTask,
-                lane_change.LaneChangeTask):
+                lane_change.LaneChangeTask, reverse.ReverseTask):
         print(f"## {cls.env_id}\n{observation_section(cls)}\n")

@@ -23,17 +23,20 @@ is the driver's (reverse gear for a negative target; through zero it brakes to a
 engages in the other direction).
 
 ## Observation space
-``Box(-10, 10, (n,), float32)``, n = 7 + 2C (C couplings):
+``Box(-10, 10, (n,), float32)``, declared as named blocks (``ReverseTask.observation_blocks``):
+n = 2C + 7 (default vehicle ``tractor-semitrailer``: 9):
 
-| index | observation | scaling |
-|-------|-------------|---------|
-| 0, 1 | rear centre of the rearmost unit in the dock frame: distance out from the dock x, lateral y | / 20 m, / ``bay_half_width_m`` |
-| 2 | heading error of the rearmost unit (its heading minus the centreline's, wrapped) | / 0.5 rad |
-| 3 .. 2 + C | articulation angles, front to rear | / 0.5 rad |
-| 3 + C .. 2 + 2C | articulation rates | / 0.5 rad/s |
-| 3 + 2C, 4 + 2C | tractor speeds u, v | / 2 m/s, / 0.5 m/s |
-| 5 + 2C | tractor yaw rate | / 0.5 rad/s |
-| 6 + 2C | tractor front steer angle | / ``steer_max_deg`` |
+| entries | block | observation | normalisation |
+|---|---|---|---|
+| 1 | ``dock_x`` | rear centre of the rearmost unit: distance out from the dock | / 20 m |
+| 1 | ``dock_lateral`` | rear centre of the rearmost unit: lateral offset from the centreline | / ``bay_half_width_m`` |
+| 1 | ``dock_heading`` | heading error of the rearmost unit (its heading minus the centreline's, wrapped) | / 0.5 rad |
+| C | ``articulation`` | articulation angle of each coupling, front to rear | / 0.5 rad |
+| C | ``articulation_rate`` | articulation rate of each coupling | / 0.5 rad/s |
+| 1 | ``speed`` | tractor longitudinal speed | / 2 m/s |
+| 1 | ``lateral_speed`` | tractor lateral speed | / 0.5 m/s |
+| 1 | ``yaw_rate`` | tractor yaw rate | / 0.5 rad/s |
+| 1 | ``steer`` | tractor front steer angle | / ``steer_max_deg`` |
 
 ## Rewards
 Per step: ``reward_progress`` x the decrease of the distance from the rear centre to the dock point (m)
@@ -59,11 +62,13 @@ runs seed 000's 6-DOF model; ``mu`` (a range) the road friction; every key of
 ``configs/envs/ArticReverse-v0.yaml`` can be overridden.
 
 ## Version history
-- v0: first release.
+- v0: first release; the observation declared as named blocks read from the post-step frame (values
+  unchanged), wider default start poses (2 m, 12 deg, 8 deg of articulation).
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -71,6 +76,7 @@ from .. import dynamics as dyn
 from ..dynamics.common import wrap_angle
 from ..roads import Route
 from .base import ArticTask
+from .frame import Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
 
 # failure kinds of this task (info['failure']); index 0 is "none"
@@ -97,34 +103,46 @@ def wall_contact(corners: np.ndarray, half_width: float, wall_length: float) -> 
     return hit.any(axis=(1, 2))
 
 
+@dataclass(frozen=True)
+class ReverseFrame(Frame):
+    dock_pose: np.ndarray  # (N, 3) rearmost unit's rear centre (x out from the dock, y) in the dock frame, m, and
+    # its heading minus the centreline's, wrapped, rad
+    front_steer: np.ndarray  # (N,) tractor front road-wheel steer angle, rad
+    wall: np.ndarray  # (N,) bool: a corner of some unit's outline behind the dock face or past a side wall
+
+
 class ReverseTask(ArticTask):
     env_id = "ArticReverse-v0"
     route_capacity = 512
     episode_metrics = ("dock_lateral_error_m", "dock_heading_error_deg")
     failure_kinds = REVERSE_FAILURES[1:]
+    frame_cls = ReverseFrame
+    observation_blocks = (
+        ObsBlock("dock_x", "1", "dock_pose", 20.0, "m", "rear centre of the rearmost unit: distance out from the dock",
+                 index=0),
+        ObsBlock("dock_lateral", "1", "dock_pose", "bay_half_width_m", "m",
+                 "rear centre of the rearmost unit: lateral offset from the centreline", index=1),
+        ObsBlock("dock_heading", "1", "dock_pose", 0.5, "rad",
+                 "heading error of the rearmost unit (its heading minus the centreline's, wrapped)", index=2),
+        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling, front to rear"),
+        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+        ObsBlock("speed", "1", "speed", 2.0, "m/s", "tractor longitudinal speed"),
+        ObsBlock("lateral_speed", "1", "lateral_speed", 0.5, "m/s", "tractor lateral speed"),
+        ObsBlock("yaw_rate", "1", "yaw_rate", 0.5, "rad/s", "tractor yaw rate", index=0),
+        ObsBlock("steer", "1", "front_steer", "steer_max_rad", "rad", "tractor front steer angle",
+                 scale_text="/ ``steer_max_deg``"),
+    )
 
     def setup(self):
         if self.C == 0:
             raise ValueError(f"{self.env_id}: vehicle {self.vehicle.name!r} has no coupling; reversing a trailer "
                              "needs an articulated vehicle")
+        self.steer_max_rad = math.radians(self.cfg["steer_max_deg"])
         self.u_ref = np.zeros(self.N)
-        self.dist = np.zeros(self.N)
-        self.dock_pose = np.zeros((self.N, 3))
 
     @property
     def action_size(self):
         return 2
-
-    @property
-    def observation_size(self):
-        return 7 + 2 * self.C
-
-    @property
-    def obs_slices(self) -> dict:
-        C = self.C
-        return {"dock": slice(0, 3), "articulation": slice(3, 3 + C), "articulation_rate": slice(3 + C, 3 + 2 * C),
-                "speed": slice(3 + 2 * C, 5 + 2 * C), "yaw_rate": slice(5 + 2 * C, 6 + 2 * C),
-                "steer": slice(6 + 2 * C, 7 + 2 * C)}
 
     def default_route(self):
         # the bay's centreline, out from the dock (the driver's projection and lane error use it)
@@ -152,17 +170,9 @@ class ReverseTask(ArticTask):
         return dyn.initial_state(pi, speed=0.0, yaw=yaw0, x=x, y=y, articulation=art)
 
     def on_reset(self, idx):
-        mask = np.zeros(self.N, bool)
-        mask[idx] = True
-        for i in idx:
+        for i in idx:  # the episode's own start pose replaces the route start of the common reset
             self.state.assign(int(i), self._start_state(int(i)))
-        self.geo = dyn.geometry(self.state, self.params)
-        self.driver.reset(self.state, mask, front_axle=self.geo["axle"][:, 0])
-        self.trail.reset(self._lead_point(self.geo), self.state.yaw[:, 0], mask=mask)
         self.u_ref[idx] = 0.0
-        pose = self.rear_pose()
-        self.dock_pose[idx] = pose[idx]
-        self.dist[idx] = np.hypot(pose[idx, 0], pose[idx, 1])
 
     def reset_info(self, i):
         return {"mu": float(self.ep["mu"][i]), "start_distance_m": float(self.ep["distance"][i]),
@@ -171,9 +181,17 @@ class ReverseTask(ArticTask):
                 "start_articulation_deg": float(np.degrees(self.ep["articulation"][i][0]))}
 
     def rear_pose(self) -> np.ndarray:
-        """(N, 3): the rearmost unit's rear centre (x, y) in the dock frame and its heading error (rad)."""
-        rear = self.geo["rear"][:, -1]
-        return np.concatenate([rear, wrap_angle(self.state.yaw[:, -1:])], axis=1)
+        """(N, 3): the rearmost unit's rear centre (x, y) in the dock frame and its heading error (rad), of the
+        current frame."""
+        return np.asarray(self.frame.dock_pose)
+
+    def frame_fields(self, base, prev, reset):
+        st, c = base["state"], self.cfg
+        rear = base["geo"]["rear"][:, -1]
+        corners = unit_corners(st, self.params, base["geo"]["cg"])
+        return {"dock_pose": np.concatenate([rear, wrap_angle(st.yaw[:, -1:])], axis=1),
+                "front_steer": st.steer[:, self.steer_axles_tractor[0]].copy(),
+                "wall": wall_contact(corners, c["bay_half_width_m"], c["wall_length_m"])}
 
     def apply_action(self, a):
         c = self.cfg
@@ -183,39 +201,25 @@ class ReverseTask(ArticTask):
         inputs.drive[:], inputs.brake[:] = self.driver.speed(self.state, self.u_ref)
         return inputs
 
-    def observe(self):
-        st, c = self.state, self.cfg
-        pose = self.rear_pose()
-        art = dyn.articulation(st)
-        art_rate = st.vel[:, :-1, 2] - st.vel[:, 1:, 2]
-        steer = st.steer[:, self.steer_axles_tractor[0]] / math.radians(c["steer_max_deg"])
-        return np.concatenate([pose[:, :1] / 20.0, pose[:, 1:2] / c["bay_half_width_m"], pose[:, 2:3] / 0.5,
-                               art / 0.5, art_rate / 0.5, st.vel[:, 0, :1] / 2.0, st.vel[:, 0, 1:2] / 0.5,
-                               st.vel[:, 0, 2:3] / 0.5, steer[:, None]], axis=1)
-
-    def evaluate(self, prev, info):
+    def evaluate(self, prev, frame, info):
         c = self.cfg
-        pose = self.rear_pose()
-        self.dock_pose = pose
-        corners = unit_corners(self.state, self.params, self.geo["cg"])
-        wall = wall_contact(corners, c["bay_half_width_m"], c["wall_length_m"])
+        pose = frame.dock_pose
         docked = pose[:, 0] <= c["dock_reach_m"]
         aligned = (np.abs(pose[:, 1]) <= c["dock_tolerance_m"]) \
             & (np.abs(pose[:, 2]) <= math.radians(c["dock_heading_tolerance_deg"])) \
-            & (np.abs(self.state.vel[:, 0, 0]) * 3.6 <= c["success_speed_kmh"])
+            & (np.abs(frame.speed) * 3.6 <= c["success_speed_kmh"])
         fail = np.zeros(self.N, np.int64)
         fail[docked & ~aligned] = REVERSE_FAILURES.index("missed_dock")
-        fail[wall] = REVERSE_FAILURES.index("wall")
+        fail[frame.wall] = REVERSE_FAILURES.index("wall")
         fail[info["jackknife"]] = REVERSE_FAILURES.index("jackknife")
         fail[info["rollover"]] = REVERSE_FAILURES.index("rollover")
         success = docked & aligned & (fail == 0)
         terminated = success | (fail > 0)
         fail[~terminated & (self.steps >= self.max_steps)] = REVERSE_FAILURES.index("timeout")
-        dist = np.hypot(pose[:, 0], pose[:, 1])
-        reward = (c["reward_progress"] * (self.dist - dist) - c["reward_time"]
+        progress = np.hypot(prev.dock_pose[:, 0], prev.dock_pose[:, 1]) - np.hypot(pose[:, 0], pose[:, 1])
+        reward = (c["reward_progress"] * progress - c["reward_time"]
                   + np.where(success, c["reward_success"], 0.0)
                   + np.where(terminated & ~success, c["reward_failure"], 0.0))
-        self.dist = dist
         info["failure"] = REVERSE_FAILURE_NAMES[fail]
         info["dock_x_m"] = pose[:, 0].copy()
         info["dock_lateral_m"] = pose[:, 1].copy()
