@@ -232,7 +232,6 @@ def policy_steering(spec: str) -> Steering:
     cache: dict = {}
 
     def factory(params, driver):
-        from types import SimpleNamespace
         from .envs import lane_change, trailer_steer
         task_cls, vec_cls = {"ArticTrailerSteer-v0": (trailer_steer.TrailerSteerTask,
                                                       trailer_steer.ArticTrailerSteerVectorEnv),
@@ -249,19 +248,21 @@ def policy_steering(spec: str) -> Steering:
                 env.close()
         policy = cache[key]
         N, A = params.n_envs, params.n_axles
-        axles = [a for a in range(A) if params.axle_unit[a] >= 1 and params.axle_field("smax")[0, a] > 0]
-        limits = params.axle_field("smax")[:, axles]
-        proxy = SimpleNamespace(N=N, U=params.n_units, A=A, C=params.n_couplings, params=params,
-                                trailer_steer_axles=axles, limits=limits, driver=driver, routes=driver.route,
-                                _reset_flags=np.ones(N, bool), state=None, geo=None, trail=None)
+        # the environment's own task builds the observation: its frame of the manoeuvre's state, on the
+        # manoeuvre's parameters, route, driver and fifth-wheel trail (which the manoeuvre grows itself)
+        task = task_cls(num_envs=N, vehicle=params.vehicle, model=params.model)
+        task.params, task.routes, task.driver = params, driver.route, driver
+        axles = task.trailer_steer_axles
+        task.limits = params.axle_field("smax")[:, axles]
+        first = [True]
 
         def law(state, trail):
-            proxy.state, proxy.geo, proxy.trail = state, dyn.geometry(state, params), trail
-            obs = task_cls.observe(proxy)
-            proxy._reset_flags[:] = False
-            act = np.clip(np.asarray(policy(obs), float).reshape(N, len(axles)), -1.0, 1.0)
+            task.state, task.trail = state, trail
+            task.frame = task.build_frame(np.ones(N, bool) if first[0] else None, grow_trail=False)
+            first[0] = False
+            act = np.clip(np.asarray(policy(task.observe()), float).reshape(N, len(axles)), -1.0, 1.0)
             cmd = np.zeros((N, A))
-            cmd[:, axles] = act * limits
+            cmd[:, axles] = act * task.limits
             return cmd
         return law
 

@@ -432,15 +432,18 @@ class ArticTask:
         return self.observe(), reward.astype(np.float64), terminated, truncated, info
 
     # -- the frame -----------------------------------------------------------------------------
-    def build_frame(self, reset: np.ndarray | None = None, geo: dict | None = None) -> Frame:
+    def build_frame(self, reset: np.ndarray | None = None, geo: dict | None = None,
+                    grow_trail: bool = True) -> Frame:
         """The frame of the current state. After a step (``reset`` None) the lead point's trail grows first
-        and every search starts from the last frame's hints; at a reset the environments in ``reset`` are
-        searched on their whole route and trail."""
+        (unless ``grow_trail`` is false: a caller that keeps the trail itself) and every search starts from
+        the last frame's hints; at a reset the environments in ``reset`` are searched on their whole route
+        and trail."""
         st, p = self.state, self.params
         prev = self.frame
         geo = dyn.geometry(st, p) if geo is None else geo
         if reset is None:
-            self.trail.append(self._lead_point(geo))
+            if grow_trail:
+                self.trail.append(self._lead_point(geo))
             reset = np.zeros(self.N, bool)
         search = reset if prev is not None else np.ones(self.N, bool)
         d = self.driver
