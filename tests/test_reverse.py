@@ -271,14 +271,15 @@ def test_reverse_env_success_means_the_pose_tolerance_and_failures_are_named():
         for i in np.nonzero(new)[0]:
             fi = infos["final_info"]
             ends.append((fi["is_success"][i], fi["failure"][i], fi["dock_x_m"][i], fi["dock_lateral_m"][i],
-                         fi["dock_heading_deg"][i]))
+                         fi["dock_heading_deg"][i], bool(trunc[i])))
         done |= term | trunc
         if done.all():
             break
     assert done.all()
-    for ok, fail, x, y, h in ends:
-        assert fail in ("none", "jackknife", "wall", "missed_dock", "rollover", "timeout")
-        assert (fail == "none") == bool(ok)
+    for ok, fail, x, y, h, truncated in ends:
+        assert fail in ("none", "jackknife", "wall", "missed_dock", "rollover")
+        assert (fail == "none") == (bool(ok) or truncated)  # a time-out is neither success nor a named failure
+        assert not (ok and truncated)
         if ok:
             assert x <= c["dock_reach_m"] and abs(y) <= c["dock_tolerance_m"] and abs(h) <= c["dock_heading_tolerance_deg"]
         elif fail == "missed_dock":

@@ -88,7 +88,9 @@ rearmost roll-coupled unit and HSTO <= 0.6 m (``hsto_limit_m``). PBS rather than
 (yaw-rate RA < 2.4, HSTO < 0.8 m) because RA is measured here as PBS does, on lateral acceleration, and its
 limit then follows the rear unit's rollover threshold, which is what amplification endangers. With the model's
 high thresholds (RA limit 3.0-3.7 for the A-triple) the unsteered A-triple fails on HSTO (about 1.1 m), not on
-RA (about 2.1); the reward's amplification term still asks for less.
+RA (about 2.1); the reward's amplification term still asks for less. ``info['failure']`` says what failed:
+``jackknife`` or ``rollover`` (the episode ends), or at the end of the route ``hsto`` (HSTO over its limit) or
+``amplification`` (RA over its limit, HSTO within); ``none`` otherwise.
 
 ## Arguments
 ``gymnasium.make("ArticLaneChange-v0", vehicle="a-triple", model="yaw-roll", render_mode=None, **overrides)``;
@@ -189,11 +191,18 @@ def static_rollover_threshold(params: Params, units: list[int], i: int = 0) -> f
     return restoring / (mh + G * msh ** 2 / K) / G
 
 
+# failure kinds (info['failure']): index 0 is "none"; "hsto" and "amplification" are judged at the end of the
+# route (HSTO beyond hsto_limit_m; else rearward amplification beyond ra_limit_per_srt x SRT)
+LANE_CHANGE_FAILURES = ("none", "jackknife", "rollover", "hsto", "amplification")
+LANE_CHANGE_FAILURE_NAMES = np.array(LANE_CHANGE_FAILURES, dtype=object)
+
+
 class LaneChangeTask(ArticTask):
     env_id = "ArticLaneChange-v0"
     route_capacity = 1800
     requires_steerable_trailer_axles = True
     episode_metrics = ("rearward_amplification", "hsto_m")
+    failure_kinds = LANE_CHANGE_FAILURES[1:]
     frame_cls = LaneChangeFrame
     observation_blocks = (
         ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor speed"),
@@ -348,6 +357,14 @@ class LaneChangeTask(ArticTask):
         info["ra_limit"] = ra_limit
         done = frame.front_s >= self.routes.length
         success = ~self.failed & (ra <= ra_limit) & (hsto <= c["hsto_limit_m"])
+        # what failed: a jack-knife or rollover ends the episode; at the end of the route, a pass/fail criterion
+        kind = np.zeros(self.N, np.int64)
+        end = done & ~success & ~fail
+        kind[end & (ra > ra_limit)] = LANE_CHANGE_FAILURES.index("amplification")
+        kind[end & (hsto > c["hsto_limit_m"])] = LANE_CHANGE_FAILURES.index("hsto")
+        kind[frame.rollover.any(axis=1)] = LANE_CHANGE_FAILURES.index("rollover")
+        kind[frame.jackknife] = LANE_CHANGE_FAILURES.index("jackknife")
+        info["failure"] = LANE_CHANGE_FAILURE_NAMES[kind]
         return reward, fail | done, success
 
 

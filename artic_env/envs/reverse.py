@@ -49,7 +49,8 @@ the tractor slower than ``success_speed_kmh``, else the failure ``missed_dock``.
 (any |articulation| > ``jackknife_deg``, standing for the units' contact limit), ``wall`` (a corner of any
 unit's outline past a side wall within its length, or behind the dock face: a geometric check of the unit
 rectangles; the walls are straight, so corners suffice while a wall's open end is not inside an outline),
-``rollover``; ``timeout`` when truncated after ``max_episode_steps``. ``info`` adds ``failure``,
+``rollover``. Truncated after ``max_episode_steps`` (a time-out: neither success nor one of these failures, so
+``info['failure']`` stays ``none``; the TimeLimit wrapper of ``gym.make`` truncates single envs). ``info`` adds ``failure``,
 ``dock_x_m``, ``dock_lateral_m``, ``dock_heading_deg`` (the rear's pose in the dock frame) and their
 magnitudes ``dock_lateral_error_m``, ``dock_heading_error_deg`` (``episode_metrics``: ``artic evaluate``
 reports their means at the episodes' ends).
@@ -80,7 +81,7 @@ from .frame import Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
 
 # failure kinds of this task (info['failure']); index 0 is "none"
-REVERSE_FAILURES = ("none", "jackknife", "wall", "missed_dock", "rollover", "timeout")
+REVERSE_FAILURES = ("none", "jackknife", "wall", "missed_dock", "rollover")
 REVERSE_FAILURE_NAMES = np.array(REVERSE_FAILURES, dtype=object)
 
 
@@ -215,7 +216,6 @@ class ReverseTask(ArticTask):
         fail[info["rollover"]] = REVERSE_FAILURES.index("rollover")
         success = docked & aligned & (fail == 0)
         terminated = success | (fail > 0)
-        fail[~terminated & (self.steps >= self.max_steps)] = REVERSE_FAILURES.index("timeout")
         progress = np.hypot(prev.dock_pose[:, 0], prev.dock_pose[:, 1]) - np.hypot(pose[:, 0], pose[:, 1])
         reward = (c["reward_progress"] * progress - c["reward_time"]
                   + np.where(success, c["reward_success"], 0.0)
