@@ -128,28 +128,18 @@ class _ActionSizeCheck:
             k = int(np.asarray(a).reshape(np.atleast_2d(obs).shape[0], -1).shape[1])
             if k != self._n:
                 what = _DOES.get(self._controller, "gives")
+                space = getattr(self._env, "single_action_space", None)
                 raise ValueError(f"--controller {self._controller} {what} ({k} actions per step), but {self._env_id}'s "
-                                 f"action {_action_doc(self._env)}: {self._n} per step; this controller does not fit "
-                                 "this environment")
+                                 f"action space is {space} ({self._n} per step; its docstring's Action space says what "
+                                 "each is); this controller does not fit this environment")
             self._checked = True
         return a
 
 
 _DOES = {"driver": "gives zero actions", "unsteered": "holds the trailer axles straight",
          "path-following": "steers the trailer axles", "ebs": "modulates the brake groups",
-         "esc": "modulates the brake groups and corrects the steer"}
-
-
-def _action_doc(env) -> str:
-    """The first sentence of the "## Action space" section of the environment's module docstring."""
-    import sys
-    mod = sys.modules.get(type(getattr(env, "unwrapped", env)).__module__)
-    doc = (getattr(mod, "__doc__", None) or "")
-    _, sep, rest = doc.partition("## Action space\n")
-    if not sep:
-        return "has another size"
-    text = " ".join(rest.split("\n\n")[0].split()).replace("``", "")
-    return "is " + text.split(": ")[0].rstrip(".")
+         "esc": "modulates the brake groups and corrects the steer", "ra-feedback": "steers the trailer axles",
+         "lqr": "steers the tractor and sets the reversing speed"}
 
 
 def make(controller: str, env):

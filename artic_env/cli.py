@@ -340,7 +340,7 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("evaluate", parents=[dbg], help="evaluate controllers on a fixed set of episodes")
     p.add_argument("env_id")
     p.add_argument("--controller", action="append", required=True,
-                   help="driver, ebs, esc, unsteered, path-following, a shipped model id (artic list, e.g. "
+                   help="driver, ebs, esc, unsteered, path-following, ra-feedback, lqr, a shipped model id (artic list, e.g. "
                         "ArticBrakeBend-v0_ppo) or a model .zip path (repeatable)")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0)

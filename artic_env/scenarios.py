@@ -553,11 +553,13 @@ def summarise(sc: Scenario, params, cols: dict, events, brake_t0, brake_s0, erro
     off = [float(np.max(np.abs(cols[f"offtracking{i}_m"]))) for i in range(1, U)]
     final_off = [float(cols[f"offtracking{i}_m"][-1]) for i in range(1, U)]
     ltr_max = [float(np.max(np.abs(cols[f"ltr{i}"]))) for i in range(U)]
-    speed = cols["speed_kmh"]
+    # stopped: every unit's CG at rest (the largest CG speed, not the tractor's forward speed alone: a folded
+    # combination can slide sideways with little forward speed)
+    speed = np.max([np.hypot(cols[f"unit{i}_vx"], cols[f"unit{i}_vy"]) for i in range(U)], axis=0) * 3.6
     stop_distance = None
     stopped_at = None
     if brake_t0 is not None:
-        stopped = np.nonzero((cols["t"] >= brake_t0) & (np.abs(speed) < 0.5))[0]
+        stopped = np.nonzero((cols["t"] >= brake_t0) & (speed < 0.5))[0]
         if stopped.size:
             k = stopped[0]
             stopped_at = float(cols["t"][k])

@@ -256,6 +256,12 @@ class ArticTask:
         self.substeps = int(cfg["substeps"])
         self.max_steps = int(cfg["max_episode_steps"])
         self.params = build_params(self.vehicle, self.N, model=model)
+        if self.params.n_couplings and "jackknife_deg" in cfg:
+            limit = float(np.degrees(self.params.coupling_field("limit")[0].min()))
+            if cfg["jackknife_deg"] >= limit:
+                raise ValueError(f"{self.env_id}: argument 'jackknife_deg' = {cfg['jackknife_deg']!r} is not allowed: "
+                                 f"vehicle {self.vehicle.name!r} has a coupling whose bodies meet at {limit:.1f} deg "
+                                 "(its contact limit), so a jack-knife must be detected below that")
         self._variants: dict = {}
         self.state = dyn.initial_state(self.params)
         self.routes = RouteBatch([self.default_route()] * self.N, capacity=self.route_capacity)

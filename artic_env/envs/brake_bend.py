@@ -73,7 +73,7 @@ distance; this term makes shorter stops worth more); ``reward_success`` on succe
 In line on the straight approach at the entry speed, ``approach_m`` before the bend.
 
 ## Episode end
-Success: the tractor below ``success_speed_kmh`` after braking, with no failure. Failure terminates the
+Success: the tractor below ``success_speed_kmh`` (its CG speed, forward and sideways) after braking, with no failure. Failure terminates the
 episode; ``info['failure']`` says what happened. Two signals tell a jack-knife from a trailer swing:
 which unit's axles are sliding (an axle group is locked when its mean wheel slip is below
 ``locked_slip``) and which unit's heading has left the route's heading at its own position
@@ -384,7 +384,7 @@ class BrakeBendTask(ArticTask):
         self.max_dev = np.maximum(self.max_dev, frame.lateral_deviation)
         fail = self.classify(frame)
         braking = prev.braking  # the driver braked during this step
-        success = braking & (frame.speed * 3.6 < c["success_speed_kmh"]) & (fail == 0)
+        success = braking & (np.hypot(frame.speed, frame.lateral_speed) * 3.6 < c["success_speed_kmh"]) & (fail == 0)
         du = np.maximum(prev.speed - frame.speed, 0.0)
         art = np.abs(info["articulation_deg"]).max(axis=1) if self.C else np.zeros(self.N)
         soft = c["soft_articulation_deg"]

@@ -6,7 +6,8 @@ two side walls run out from it at y = +- ``bay_half_width_m`` for ``wall_length_
 the +x axis. The combination (default ``tractor-semitrailer``) starts at rest facing out of the bay, its
 rearmost unit's rear ``start_distance_m`` from the dock, ``start_lateral_m`` off the centreline, the
 rearmost unit's heading ``start_heading_deg`` off the centreline and every coupling articulated by
-``start_articulation_deg`` (all uniform in their ranges). Reversing is open-loop unstable: with the steer
+``start_articulation_deg`` (all uniform in their ranges; a pose with a unit already against a wall is drawn
+again, up to 50 times: arguments that leave no clear pose start against a wall and fail at the first step). Reversing is open-loop unstable: with the steer
 held straight the articulation grows until the combination jack-knifes or a unit hits a wall. The agent
 steers the tractor and commands the speed (reverse, or forward to pull up).
 
@@ -83,6 +84,7 @@ from .shells import ArticEnv, ArticVectorEnv
 # failure kinds of this task (info['failure']); index 0 is "none"
 REVERSE_FAILURES = ("none", "jackknife", "wall", "missed_dock", "rollover")
 REVERSE_FAILURE_NAMES = np.array(REVERSE_FAILURES, dtype=object)
+START_POSE_TRIES = 50  # draws of a start pose clear of the walls (then the last one stands)
 
 
 def unit_corners(state: dyn.State, params, cg=None) -> np.ndarray:
@@ -150,11 +152,7 @@ class ReverseTask(ArticTask):
         return Route([{"straight": {"length_m": 120.0}}], ds=0.5, tail_m=20.0, lead_m=20.0)
 
     def sample_episode(self, rng):
-        c = self.cfg
-        return {"speed": 0.0, "mu": rng.uniform(*c["mu"]),
-                "distance": rng.uniform(*c["start_distance_m"]), "lateral": rng.uniform(*c["start_lateral_m"]),
-                "heading": math.radians(rng.uniform(*c["start_heading_deg"])),
-                "articulation": np.radians(rng.uniform(*c["start_articulation_deg"], size=self.C))}
+        return {"speed": 0.0, "mu": rng.uniform(*self.cfg["mu"]), **self._draw_pose(rng)}
 
     def make_route(self, ep):
         if not hasattr(self, "_route"):
@@ -162,17 +160,33 @@ class ReverseTask(ArticTask):
         return self._route
 
     def _start_state(self, i: int):
-        """The episode's start pose: the rearmost unit's rear at (distance, lateral) heading ``heading``, the
-        chain bent by ``articulation``, at rest."""
+        """The episode's start state (and its single-environment parameters): the rearmost unit's rear at
+        (distance, lateral) heading ``heading``, the chain bent by ``articulation``, at rest."""
         ep = {k: v[i] for k, v in self.ep.items()}
         pi = self.variant_params(ep.get("load", 1.0), np.full((self.A, 2), float(ep["mu"])))
         art = np.atleast_1d(ep["articulation"])
         x, y, yaw0 = dyn.pose_from_rear(pi, (ep["distance"], ep["lateral"]), float(ep["heading"]), art)
-        return dyn.initial_state(pi, speed=0.0, yaw=yaw0, x=x, y=y, articulation=art)
+        return dyn.initial_state(pi, speed=0.0, yaw=yaw0, x=x, y=y, articulation=art), pi
+
+    def _draw_pose(self, rng) -> dict:
+        c = self.cfg
+        return {"distance": rng.uniform(*c["start_distance_m"]), "lateral": rng.uniform(*c["start_lateral_m"]),
+                "heading": math.radians(rng.uniform(*c["start_heading_deg"])),
+                "articulation": np.radians(rng.uniform(*c["start_articulation_deg"], size=self.C))}
 
     def on_reset(self, idx):
+        c = self.cfg
         for i in idx:  # the episode's own start pose replaces the route start of the common reset
-            self.state.assign(int(i), self._start_state(int(i)))
+            i = int(i)
+            for _ in range(START_POSE_TRIES):  # a pose with a unit already against a wall is drawn again
+                si, pi = self._start_state(i)
+                if not wall_contact(unit_corners(si, pi), c["bay_half_width_m"], c["wall_length_m"])[0]:
+                    break
+                for k, v in self._draw_pose(self.rngs[i]).items():
+                    self.ep[k][i] = v
+            else:  # none clear: the last draw stands
+                si, _ = self._start_state(i)
+            self.state.assign(i, si)
         self.u_ref[idx] = 0.0
 
     def reset_info(self, i):
@@ -208,7 +222,7 @@ class ReverseTask(ArticTask):
         docked = pose[:, 0] <= c["dock_reach_m"]
         aligned = (np.abs(pose[:, 1]) <= c["dock_tolerance_m"]) \
             & (np.abs(pose[:, 2]) <= math.radians(c["dock_heading_tolerance_deg"])) \
-            & (np.abs(frame.speed) * 3.6 <= c["success_speed_kmh"])
+            & (np.hypot(frame.speed, frame.lateral_speed) * 3.6 <= c["success_speed_kmh"])
         fail = np.zeros(self.N, np.int64)
         fail[docked & ~aligned] = REVERSE_FAILURES.index("missed_dock")
         fail[frame.wall] = REVERSE_FAILURES.index("wall")

@@ -41,7 +41,7 @@ Per step: ``reward_speed`` x speed shed (m/s) - ``reward_lane`` x (lane error / 
 it, jack-knife or rollover.
 
 ## Episode end
-Success: tractor below ``success_speed_kmh`` with every unit inside the lane. Failure: any unit's CG or
+Success: tractor below ``success_speed_kmh`` (its CG speed, forward and sideways) with every unit inside the lane. Failure: any unit's CG or
 rear end beyond ``lane_half_width_m``, jack-knife, rollover. Truncated after 400 steps. ``info`` adds
 ``stop_distance_m`` (at success) and ``failure``.
 
@@ -185,7 +185,7 @@ class SplitBrakeTask(ArticTask):
         half = c["lane_half_width_m"]
         fail = self.lane_failures(frame, info)
         braking = prev.braking  # the driver braked during this step
-        success = braking & (frame.speed * 3.6 < c["success_speed_kmh"]) & (fail == 0)
+        success = braking & (np.hypot(frame.speed, frame.lateral_speed) * 3.6 < c["success_speed_kmh"]) & (fail == 0)
         du = np.maximum(prev.speed - frame.speed, 0.0)
         reward = (c["reward_speed"] * du - c["reward_lane"] * (frame.lane_error / half) ** 2
                   - np.where(braking, c["reward_time"], 0.0)

@@ -18,7 +18,7 @@ params:
   brake_ramp_s: {default: 0.3, range: [0.01, 2.0], unit: s, doc: pedal rise time to brake_level}
   lane_half_width_m: {default: 1.75, range: [0.5, 5.0], unit: m,
                       doc: "a unit's CG or rear end further than this from the lane centre: left the lane"}
-  jackknife_deg: {default: 30.0, range: [5.0, 120.0], unit: deg, doc: "|articulation| beyond this: jack-knife"}
+  jackknife_deg: {default: 30.0, range: [5.0, 85.0], unit: deg, doc: "|articulation| beyond this: jack-knife"}
   steer_correction_max_deg: {default: 4.0, range: [0.0, 30.0], unit: deg, doc: action 0 scaled to this}
   success_speed_kmh: {default: 5.0, range: [0.5, 50.0], unit: km/h, doc: "stopped: below this inside the lane"}
   reward_speed: {default: 0.2, range: [0.0, 1000.0], doc: per m/s of speed shed in a step}

@@ -26,7 +26,7 @@ params:
   random_angle_deg: {default: [20.0, 120.0], range: [5.0, 180.0], unit: deg, doc: "each arc's, in either direction"}
   random_segments: {default: 4, range: [1, 8], doc: arcs of the random route}
   exit_m: {default: 30.0, range: [5.0, 100.0], unit: m, doc: straight after the manoeuvre}
-  jackknife_deg: {default: 80.0, range: [5.0, 120.0], unit: deg, doc: "|articulation| beyond this: jack-knife"}
+  jackknife_deg: {default: 80.0, range: [5.0, 85.0], unit: deg, doc: "|articulation| beyond this: jack-knife"}
   success_offtracking_m: {default: 0.5, range: [0.01, 10.0], unit: m,
                           doc: "success: every trailer's |off-tracking| stayed below this"}
   reward_offtracking: {default: 1.0, range: [0.0, 1000.0], doc: per m of |off-tracking| per trailer per step}
