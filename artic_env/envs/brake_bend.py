@@ -146,7 +146,7 @@ from ..dynamics.common import wrap_angle
 from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, FAILURES, ArticTask
-from .frame import Frame, ObsBlock
+from .frame import BRAKING_MOTION_BLOCKS, LANE_BLOCKS, Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
 
 CURVATURE_AHEAD_M = np.array([0.0, 10.0, 20.0, 40.0])  # observed curvature this far ahead of the preview point
@@ -186,18 +186,10 @@ class BrakeBendTask(ArticTask):
     episode_metrics = ("max_lateral_deviation_m",)
     frame_unit_lane_errors = True  # lateral deviation / lane exits of every unit
     frame_cls = BrakeBendFrame
-    observation_blocks = (
-        ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor longitudinal speed"),
-        ObsBlock("lateral_speed", "1", "lateral_speed", 2.0, "m/s", "tractor lateral speed"),
-        ObsBlock("yaw_rate", "U", "yaw_rate", 0.5, "rad/s", "yaw rate of each unit"),
-        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling"),
-        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+    observation_blocks = BRAKING_MOTION_BLOCKS + (
         ObsBlock("group_slip", "G", "group_slip", 1.0, "", "mean wheel slip of each brake group, (omega R - u) / "
                  "max(u, 0.5 m/s): -1 locked", clip=1.5),
-        ObsBlock("lane_error", "1", "lane_error", "lane_half_width_m", "m",
-                 "lateral error of the driver's preview point from the lane centre (left +)"),
-        ObsBlock("heading_error", "1", "heading_error", 0.2, "rad",
-                 "route heading at the preview point minus the tractor's yaw"),
+    ) + LANE_BLOCKS + (
         ObsBlock("curvature_ahead", "4", "curvature_ahead", 1.0, "1/m",
                  "route curvature 0, 10, 20, 40 m ahead of the driver's preview point", gain=100.0),
         ObsBlock("brake_demand", "1", "pedal", 1.0, "", "the driver's brake level (0..1) from this state"),

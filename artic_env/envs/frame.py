@@ -214,6 +214,22 @@ class ObsBlock:
         return text + clip
 
 
+# blocks the two braking environments (ArticBrakeBend-v0, ArticSplitBrake-v0) share
+BRAKING_MOTION_BLOCKS = (
+        ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor longitudinal speed"),
+        ObsBlock("lateral_speed", "1", "lateral_speed", 2.0, "m/s", "tractor lateral speed"),
+        ObsBlock("yaw_rate", "U", "yaw_rate", 0.5, "rad/s", "yaw rate of each unit"),
+        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling"),
+        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+)
+LANE_BLOCKS = (
+        ObsBlock("lane_error", "1", "lane_error", "lane_half_width_m", "m",
+                 "lateral error of the driver's preview point from the lane centre (left +)"),
+        ObsBlock("heading_error", "1", "heading_error", 0.2, "rad",
+                 "route heading at the preview point minus the tractor's yaw"),
+)
+
+
 def observation_table(blocks: Sequence[ObsBlock], config_keys=()) -> str:
     """The docstring's observation table, generated from the blocks (``tests`` check each env's docstring
     contains it; ``print_sections()`` prints every env's)."""

@@ -67,7 +67,7 @@ from .. import dynamics as dyn
 from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, ArticTask
-from .frame import Frame, ObsBlock
+from .frame import BRAKING_MOTION_BLOCKS, LANE_BLOCKS, Frame, ObsBlock
 from .shells import ArticEnv, ArticVectorEnv
 
 
@@ -87,18 +87,10 @@ class SplitBrakeTask(ArticTask):
     route_capacity = 1800
     frame_unit_lane_errors = True  # lateral deviation / lane exits of every unit
     frame_cls = SplitBrakeFrame
-    observation_blocks = (
-        ObsBlock("speed", "1", "speed", 25.0, "m/s", "tractor longitudinal speed"),
-        ObsBlock("lateral_speed", "1", "lateral_speed", 2.0, "m/s", "tractor lateral speed"),
-        ObsBlock("yaw_rate", "U", "yaw_rate", 0.5, "rad/s", "yaw rate of each unit"),
-        ObsBlock("articulation", "C", "articulation", 0.5, "rad", "articulation angle of each coupling"),
-        ObsBlock("articulation_rate", "C", "articulation_rate", 0.5, "rad/s", "articulation rate of each coupling"),
+    observation_blocks = BRAKING_MOTION_BLOCKS + (
         ObsBlock("wheel_slip", "2A", "wheel_slip", 1.0, "", "slip of every wheel (axle by axle, left then right), "
                  "(omega R - u) / max(u, 0.5 m/s): -1 locked", clip=1.5),
-        ObsBlock("lane_error", "1", "lane_error", "lane_half_width_m", "m",
-                 "lateral error of the driver's preview point from the lane centre (left +)"),
-        ObsBlock("heading_error", "1", "heading_error", 0.2, "rad",
-                 "route heading at the preview point minus the tractor's yaw"),
+    ) + LANE_BLOCKS + (
         ObsBlock("brake_demand", "1", "pedal", 1.0, "", "the driver's brake level (0..1) from this state"),
         ObsBlock("acceleration", "2", "tractor_acceleration", G, "m/s^2",
                  "tractor longitudinal and lateral acceleration", scale_text="/ g"),
