@@ -1068,14 +1068,20 @@ def _cells(entry: dict, loads: list[str], both: bool):
 
 
 def _limit_text(entry: dict, loads: list[str], both: bool) -> str:
-    lim = entry["limits"][loads[0]] if both else entry["limits"]
-    if lim is None:
-        return "-"
-    vals = [lim[L] for L in LEVELS if lim.get(L) is not None]
-    sym = "<=" if entry["sense"] == "max" else ">="
-    if len(set(round(x, 6) for x in vals)) == 1:
-        return f"{sym} {vals[0]:.3g}"
-    return f"{sym} " + "/".join(f"{x:.3g}" for x in vals)
+    """The limits column; with both load cases, each load's limits where they differ (e.g. RA, which follows
+    each load's SRT)."""
+    def one(lim):
+        if lim is None:
+            return "-"
+        vals = [lim[L] for L in LEVELS if lim.get(L) is not None]
+        sym = "<=" if entry["sense"] == "max" else ">="
+        if len(set(round(x, 6) for x in vals)) == 1:
+            return f"{sym} {vals[0]:.3g}"
+        return f"{sym} " + "/".join(f"{x:.3g}" for x in vals)
+    if not both:
+        return one(entry["limits"])
+    texts = [one(entry["limits"][ld]) for ld in loads]
+    return texts[0] if len(set(texts)) == 1 else ", ".join(f"{ld} {t}" for ld, t in zip(loads, texts))
 
 
 def format_card(c: dict) -> str:

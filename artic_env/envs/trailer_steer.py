@@ -41,7 +41,10 @@ In line on a straight approach at the episode speed.
 ## Episode end
 Terminates at the end of the route (success if every |off-tracking| stayed below
 ``success_offtracking_m``), on jack-knife (|articulation| > ``jackknife_deg``) or rollover;
-truncated after ``max_episode_steps`` (1200, 60 s; success judged the same way).
+truncated after ``max_episode_steps`` (1200, 60 s; success judged the same way). At the default speeds
+(5-15 km/h) many routes take longer than 60 s (most random routes, many roundabouts): those episodes are judged
+on the part driven, and ``info['route_progress']`` (0..1, an ``episode_metrics`` entry) says how much that was;
+pass ``max_episode_steps`` to ``gym.make`` to drive whole routes.
 
 ## Arguments
 ``gymnasium.make("ArticTrailerSteer-v0", vehicle=..., model="yaw-roll", render_mode=None, **overrides)``,
