@@ -133,8 +133,34 @@ def apply_set(cfg: dict, over: dict) -> dict:
         if isinstance(old, (int, float)) and not isinstance(old, bool) and \
                 (isinstance(val, bool) or not isinstance(val, (int, float))):
             raise PbsError(f"--set {key}: expected a number, got {val!r}")
+        if parts[0] == "manoeuvres" and isinstance(val, (int, float)) and not isinstance(val, bool):
+            _check_manoeuvre_number(key, parts[-1], float(val))
         d[parts[-1]] = val
     return cfg
+
+
+# allowed values of a manoeuvre parameter, by the unit its name ends in (checked before any run)
+_MANOEUVRE_DOMAINS = (("_kmh", 0.0, 150.0, "km/h"), ("_hz", 0.0, 5.0, "Hz"), ("_m", 0.0, 20000.0, "m"),
+                      ("_deg_s", 0.0, 90.0, "deg/s"), ("_s", 0.0, 3600.0, "s"), ("_deg", 0.0, 180.0, "deg"),
+                      ("_g", 0.0, 1.0, "g"), ("mu", 0.0, 1.5, ""))
+_MAY_BE_ZERO = ("crossfall_pct", "disturbance_steer_rms_deg", "disturbance_seed")
+
+
+def _check_manoeuvre_number(key: str, name: str, val: float) -> None:
+    import math
+    if not math.isfinite(val):
+        raise PbsError(f"--set {key}: expected a finite number, got {val!r}")
+    if name in _MAY_BE_ZERO:
+        if val < 0:
+            raise PbsError(f"--set {key}: must be >= 0, got {val!r}")
+        return
+    for suffix, lo, hi, unit in _MANOEUVRE_DOMAINS:
+        if name.endswith(suffix):
+            if not lo < val <= hi:
+                raise PbsError(f"--set {key}: must be in ({lo:g}, {hi:g}] {unit}, got {val!r}".replace(" ,", ","))
+            return
+    if val < 0:
+        raise PbsError(f"--set {key}: must be >= 0, got {val!r}")
 
 
 def load_cases(vehicle: Vehicle, load: str, cfg: dict) -> dict[str, Vehicle]:

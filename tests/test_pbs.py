@@ -220,6 +220,16 @@ def test_set_refuses_unknown_keys_and_bad_values():
         _cfg(**{"manoeuvres.lane_change.speed": 80})
     with pytest.raises(pbs.PbsError, match="expected a number"):
         _cfg(**{"manoeuvres.lane_change.speed_kmh": "fast"})
+    # manoeuvre numbers are checked before any run, naming the argument
+    for key, val, msg in (("manoeuvres.lane_change.speed_kmh", -80.0, r"speed_kmh: must be in \(0, 150\] km/h"),
+                          ("manoeuvres.low_speed_turn.speed_kmh", 1e6, r"speed_kmh: must be in \(0, 150\]"),
+                          ("manoeuvres.lane_change.frequency_hz", 0.0, r"frequency_hz: must be in \(0, 5\] Hz"),
+                          ("manoeuvres.straight.length_m", float("inf"), "length_m: expected a finite number"),
+                          ("manoeuvres.rollover.steer_rate_deg_s", 500.0, r"must be in \(0, 90\] deg/s"),
+                          ("manoeuvres.straight.crossfall_pct", -1.0, "crossfall_pct: must be >= 0")):
+        with pytest.raises(pbs.PbsError, match=msg):
+            _cfg(**{key: val})
+    _cfg(**{"manoeuvres.straight.crossfall_pct": 0.0, "manoeuvres.lane_change.speed_kmh": 80.0})  # allowed
 
 
 def test_cli_errors_before_the_run(tmp_path, capsys):
