@@ -31,6 +31,26 @@ from pathlib import Path
 import numpy as np
 
 
+def _trained_vehicle(path: Path) -> str | None:
+    """The vehicle a model was trained on, from the run's config beside it (``<model>_config.yaml`` as shipped,
+    or ``config.yaml`` in an ``artic train`` run folder): its env_kwargs' vehicle, else the env's default;
+    None when there is no readable config."""
+    import yaml
+    for cand in (path.with_name(path.stem + "_config.yaml"), path.with_name("config.yaml"),
+                 path.parent.parent / "config.yaml"):
+        if cand.is_file():
+            try:
+                cfg = yaml.safe_load(cand.read_text()) or {}
+                kw = (cfg.get("run") or {}).get("env_kwargs") or {}
+                if kw.get("vehicle"):
+                    return str(kw["vehicle"])
+                from artic_env.envs.base import load_env_config
+                return str(load_env_config(cfg["env_id"])["params"]["vehicle"])
+            except Exception:  # noqa: BLE001 - an unreadable config says nothing about the vehicle
+                return None
+    return None
+
+
 class LearnedPolicy:
     """An SB3 model (.zip) with the observation normalisation it was trained with."""
 
@@ -80,6 +100,10 @@ class LearnedPolicy:
         if want_a != have_a:
             raise ValueError(f"--controller {path}: the model gives actions of shape {want_a}, the environment takes "
                              f"{have_a} (trained on another environment?)")
+        trained, used = _trained_vehicle(path), getattr(getattr(env, "task", None), "vehicle", None)
+        if trained is not None and used is not None and trained != used.name:
+            raise ValueError(f"--controller {path}: the model was trained on vehicle {trained!r}, the environment "
+                             f"runs {used.name!r} (same observation size, other dynamics); evaluate it on {trained!r}")
 
     def reset(self, mask=None):
         pass

@@ -84,6 +84,8 @@ CASES = [
     (EVAL + ["--controller", "{t}/not-a-model.zip"], "not an SB3 model zip"),
     (EVAL + ["--controller", "{t}/m.zip"], "m_vecnormalize.pkl beside it cannot be read"),
     (EVAL + ["--controller", "path-following"], "--controller path-following steers the trailer axles (3 actions"),
+    (EVAL + ["--set", "vehicle=car-trailer", "--controller", "ArticBrakeBend-v0_ppo"],
+     "the model was trained on vehicle 'tractor-semitrailer', the environment runs 'car-trailer'"),
     (EVAL + ["--controller", "ebs", "--episodes", "0"], "--episodes: must be within"),
     (EVAL + ["--controller", "ebs", "--episodes", "100000000"], "--episodes: must be within"),
     (EVAL + ["--controller", "ebs", "--seed", "-1"], "--seed: must be >= 0"),
