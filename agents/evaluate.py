@@ -31,24 +31,35 @@ from pathlib import Path
 import numpy as np
 
 
-def _trained_vehicle(path: Path) -> str | None:
-    """The vehicle a model was trained on, from the run's config beside it (``<model>_config.yaml`` as shipped,
-    or ``config.yaml`` in an ``artic train`` run folder): its env_kwargs' vehicle, else the env's default;
-    None when there is no readable config."""
-    import yaml
+def model_config(path: Path) -> dict | None:
+    """The training config of a model: ``<model>_config.yaml`` beside it (as shipped) or the ``config.yaml`` of
+    its ``artic train`` run folder (beside it, or one up for ``best/best_model.zip``); None when there is none
+    or it cannot be read."""
+    from artic_env._yaml import load
     for cand in (path.with_name(path.stem + "_config.yaml"), path.with_name("config.yaml"),
                  path.parent.parent / "config.yaml"):
         if cand.is_file():
             try:
-                cfg = yaml.safe_load(cand.read_text()) or {}
-                kw = (cfg.get("run") or {}).get("env_kwargs") or {}
-                if kw.get("vehicle"):
-                    return str(kw["vehicle"])
-                from artic_env.envs.base import load_env_config
-                return str(load_env_config(cfg["env_id"])["params"]["vehicle"])
-            except Exception:  # noqa: BLE001 - an unreadable config says nothing about the vehicle
+                cfg = load(cand.read_text())
+            except Exception:  # noqa: BLE001 - an unreadable config says nothing
                 return None
+            return cfg if isinstance(cfg, dict) else None
     return None
+
+
+def _trained_vehicle(path: Path) -> str | None:
+    """The vehicle a model was trained on (its config's env_kwargs' vehicle, else the env's default), or None."""
+    cfg = model_config(path)
+    if not cfg or not cfg.get("env_id"):
+        return None
+    kw = (cfg.get("run") or {}).get("env_kwargs") or {}
+    if kw.get("vehicle"):
+        return str(kw["vehicle"])
+    from artic_env.envs.base import load_env_config
+    try:
+        return str(load_env_config(cfg["env_id"])["params"]["vehicle"])
+    except (OSError, KeyError):  # an env this install does not have
+        return None
 
 
 class LearnedPolicy:

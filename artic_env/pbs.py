@@ -225,15 +225,10 @@ def _policy_env_id(path: Path) -> str:
     for e in ENV_IDS:
         if path.name.startswith(e):
             return e
-    for cand in (path.with_name(path.stem + "_config.yaml"), path.with_name("config.yaml")):
-        if cand.is_file():
-            from ._yaml import load
-            try:
-                env_id = (load(cand.read_text()) or {}).get("env_id")
-            except Exception:  # noqa: BLE001 - an unreadable config does not name the env
-                env_id = None
-            if env_id:
-                return str(env_id)
+    from artic_agents.evaluate import model_config
+    env_id = (model_config(path) or {}).get("env_id")
+    if env_id:
+        return str(env_id)
     raise PbsError(f"--trailer-steering {path}: cannot tell which environment the model was trained on (a file "
                    f"name starting with {' or '.join(POLICY_ENVS)}, or env_id in a config.yaml beside it)")
 
