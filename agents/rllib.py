@@ -254,15 +254,17 @@ def plot_learning_curve(rows: list[dict], path, title: str) -> None:
 def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = None, seed: int = 0,
           out=None, num_env_runners: int = 2, envs_per_runner: int | None = None, address: str | None = None,
           max_minutes: float | None = None, progress: bool = True, command: str | None = None,
-          num_cpus: int | None = None) -> Path:
+          num_cpus: int | None = None, env_kwargs: dict | None = None) -> Path:
     """Train PPO with RLlib; see the module docstring for the run folder. ``envs_per_runner`` defaults to
-    the config's ``n_envs`` shared out over the runners."""
+    the config's ``n_envs`` shared out over the runners; ``env_kwargs`` (``--set``) update the config's."""
     if algo != "ppo":
         raise ValueError(f"--backend rllib trains ppo only, got --algo {algo}")
     if num_env_runners < 0:
         raise ValueError(f"--num-env-runners: must be >= 0, got {num_env_runners}")
     hp = load_hyperparameters(env_id, algo, config)
     run = {k: hp.pop(k) for k in list(hp) if k in RUN_KEYS}
+    if env_kwargs:
+        run["env_kwargs"] = {**(run.get("env_kwargs") or {}), **env_kwargs}
     if envs_per_runner is None:
         envs_per_runner = max(1, int(run.get("n_envs", 16)) // max(num_env_runners, 1))
     if envs_per_runner < 1:
@@ -445,6 +447,8 @@ def tune_ppo(env_id: str, samples: int, space=None, config=None, timesteps: int 
     sweep = load_space(env_id, space)
     hp = load_hyperparameters(env_id, "ppo", config)
     run = {k: hp.pop(k) for k in list(hp) if k in RUN_KEYS}
+    if env_kwargs:
+        run["env_kwargs"] = {**(run.get("env_kwargs") or {}), **env_kwargs}
     if envs_per_runner is None:
         envs_per_runner = max(1, int(run.get("n_envs", 16)) // max(num_env_runners, 1))
     total = int(timesteps if timesteps is not None else run.get("timesteps", 100_000))

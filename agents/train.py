@@ -196,9 +196,10 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
 def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = None, seed: int = 0,
           out: str | os.PathLike | None = None, resume: str | os.PathLike | None = None,
           max_minutes: float | None = None, progress: bool = True, command: str | None = None,
-          final_eval_episodes: int | None = None) -> Path:
+          final_eval_episodes: int | None = None, env_kwargs: dict | None = None) -> Path:
     """One training run (see the module docstring); returns its folder. ``final_eval_episodes`` overrides the
-    config's run key of that name (0: no final evaluation)."""
+    config's run key of that name (0: no final evaluation); ``env_kwargs`` (``artic train --set``) update the
+    config's env keywords and are recorded with them in the run's config.yaml."""
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
@@ -208,6 +209,8 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
         raise ValueError(f"--algo must be one of {ALGOS}, got {algo!r}")
     hp = load_hyperparameters(env_id, algo, config)
     run = {k: hp.pop(k) for k in list(hp) if k in RUN_KEYS}
+    if env_kwargs:
+        run["env_kwargs"] = {**(run.get("env_kwargs") or {}), **env_kwargs}
     n_envs = int(run.get("n_envs", 16))
     total = int(timesteps if timesteps is not None else run.get("timesteps", 100_000))
     minutes = max_minutes if max_minutes is not None else run.get("max_minutes")
@@ -348,7 +351,8 @@ def seeds_markdown(env_id: str, algo: str, agg: dict, rows: list[dict]) -> str:
 
 def train_seeds(env_id: str, algo: str = "ppo", seeds=(0, 1, 2), config=None, timesteps: int | None = None,
                 out: str | os.PathLike | None = None, max_minutes: float | None = None, progress: bool = True,
-                command: str | None = None, final_eval_episodes: int | None = None) -> Path:
+                command: str | None = None, final_eval_episodes: int | None = None,
+                env_kwargs: dict | None = None) -> Path:
     """Train one run per seed, one after another, and aggregate their final evaluations (see the module
     docstring); returns the folder holding the runs and ``seeds_summary.{json,md}``."""
     seeds = [int(s) for s in seeds]
@@ -366,7 +370,7 @@ def train_seeds(env_id: str, algo: str = "ppo", seeds=(0, 1, 2), config=None, ti
     for s in seeds:
         run_dir = train(env_id, algo, config=config, timesteps=timesteps, seed=s, out=group / f"{env_id}_{algo}_s{s}",
                         max_minutes=max_minutes, progress=progress, command=command,
-                        final_eval_episodes=final_eval_episodes)
+                        final_eval_episodes=final_eval_episodes, env_kwargs=env_kwargs)
         summ = json.loads((run_dir / "train_summary.json").read_text())
         fe = summ["final_eval"]
         rows.append({"seed": s, "run": run_dir.name, "success_rate": fe["success_rate"],

@@ -260,7 +260,7 @@ def cmd_train_rllib(args) -> int:
     train(args.env_id, args.algo, config=args.config, timesteps=args.timesteps, seed=args.seed, out=args.out,
           num_env_runners=2 if args.num_env_runners is None else args.num_env_runners,
           envs_per_runner=args.envs_per_runner, address=args.address, max_minutes=args.max_minutes,
-          progress=not args.quiet, command="artic " + " ".join(sys.argv[1:]))
+          progress=not args.quiet, command="artic " + " ".join(sys.argv[1:]), env_kwargs=args.env_kwargs)
     return 0
 
 
@@ -291,11 +291,11 @@ def cmd_train(args) -> int:
         from artic_agents.train import train_seeds
         train_seeds(args.env_id, args.algo, args.seeds, config=args.config, timesteps=args.timesteps, out=args.out,
                     max_minutes=args.max_minutes, progress=not args.quiet, command=command,
-                    final_eval_episodes=args.final_eval_episodes)
+                    final_eval_episodes=args.final_eval_episodes, env_kwargs=args.env_kwargs)
         return 0
     train(args.env_id, args.algo, config=args.config, timesteps=args.timesteps, seed=args.seed, out=args.out,
           resume=args.resume, max_minutes=args.max_minutes, progress=not args.quiet, command=command,
-          final_eval_episodes=args.final_eval_episodes)
+          final_eval_episodes=args.final_eval_episodes, env_kwargs=args.env_kwargs)
     return 0
 
 
@@ -332,9 +332,17 @@ def _check_train_common(args) -> None:
     if args.config is not None and not Path(args.config).is_file():
         raise CliError(f"--config {args.config}: no such file")
     try:
-        load_hyperparameters(args.env_id, args.algo, args.config)
+        hp = load_hyperparameters(args.env_id, args.algo, args.config)
     except (ValueError, TypeError, AttributeError, OSError) as e:
         raise CliError(f"--config {args.config or '(default)'}: {e}") from None
+    from .scenarios import parse_set
+    args.env_kwargs = parse_set(getattr(args, "set", None) or []) or None
+    if args.env_kwargs:  # checked against the env's domains now, not after the model is built
+        import gymnasium as gym
+        try:
+            gym.make(args.env_id, **{**(hp.get("env_kwargs") or {}), **args.env_kwargs}).close()
+        except (ValueError, TypeError) as e:
+            raise CliError(f"--set: {e}") from None
     if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
         raise CliError(f"--out {args.out}: is a file; give a folder")
     if args.out:
@@ -471,6 +479,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--final-eval-episodes", type=int, metavar="E",
                    help="evaluate the final model on E episodes from seed 50000 into train_summary.json (default: the "
                         "config's final_eval_episodes, else 0; with --seeds 100)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="environment keyword for training, evaluation and the final evaluation, e.g. "
+                        "vehicle=b-double (repeatable; recorded in the run's config.yaml)")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)
     p = sub.add_parser("tune", parents=[dbg], help="a Ray Tune sweep of PPO (RLlib) hyperparameters, scored by the "
