@@ -25,6 +25,12 @@ none) evaluates the final model with ``agents.evaluate.evaluate`` on that many e
 evaluation, from ``seed + 10000``, nor for the README's tables, from 100000); the summary's ``final_eval``
 has its success rate, failure rates and 95 % intervals.
 
+``demonstrations: {controller: NAME, steps: K}`` (a run key; SAC only) fills the replay buffer with K steps
+of a classical controller (``artic evaluate --controller`` names) before SAC learns, on seeds from ``seed +
+20000`` (``add_demonstrations``); ``train_summary.json`` reports them under ``demonstrations`` (episodes, success
+rate, wall time, which is not part of ``wall_time_s``). ``--set KEY=VALUE`` adds environment keywords to the
+config's ``env_kwargs`` (e.g. ``vehicle=b-double``); the run's config.yaml records them.
+
 ``--seeds 0 1 2`` (``train_seeds``) trains one run per seed, one after another, each in its own folder
 ``<ENV>_<algo>_s<seed>`` under ``--out`` (default ``runs/<ENV>_<algo>_seeds<...>_<time>``), each with a final
 evaluation (100 episodes unless configured), and writes ``seeds_summary.json`` and ``seeds_summary.md``
@@ -48,8 +54,9 @@ from artic_env._paths import CONFIG_DIR
 AGENT_CONFIG_DIR = CONFIG_DIR / "agents"
 ALGOS = ("ppo", "sac")
 RUN_KEYS = {"n_envs", "timesteps", "normalize", "env_kwargs", "max_minutes", "eval_freq", "eval_episodes",
-            "checkpoint_freq", "final_eval_episodes", "final_eval_seed"}
+            "checkpoint_freq", "final_eval_episodes", "final_eval_seed", "demonstrations"}
 FINAL_EVAL_SEED = 50_000  # first seed of the final evaluation (see the module docstring)
+DEMO_SEED_OFFSET = 20_000  # demonstrations run on seeds from seed + 20000 (see the module docstring)
 SEEDS_FINAL_EPISODES = 100  # final evaluation episodes per seed of ``train_seeds`` unless configured
 
 
@@ -242,6 +249,13 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
         model = cls.load(str(resume / "model.zip"), env=venv, tensorboard_log=str(out / "tb"))
     else:
         model = cls(hp.pop("policy", "MlpPolicy"), venv, seed=seed, verbose=0, tensorboard_log=str(out / "tb"), **hp)
+    demos = run.get("demonstrations")
+    demo_summary = None
+    if demos:
+        if algo != "sac":
+            raise ValueError(f"demonstrations: only SAC (off-policy) can learn from them, got --algo {algo}")
+        demo_summary = add_demonstrations(model, venv, env_id, env_kwargs, str(demos["controller"]),
+                                          int(demos["steps"]), seed + DEMO_SEED_OFFSET, progress)
     eval_steps = int(run.get("eval_freq", 100_000))
     eval_freq = max(eval_steps // n_envs, 1)
     warnings = []
@@ -279,6 +293,8 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
                "timesteps_this_run": run_steps, "wall_time_s": round(wall, 1),
                "steps_per_s": round(run_steps / max(wall, 1e-9), 1), "resumed_from": str(resume) if resume else None,
                "evaluations": n_evals, "warnings": warnings}
+    if demo_summary is not None:
+        summary["demonstrations"] = demo_summary
     if final_episodes > 0:
         summary["final_eval"] = final_evaluation(env_id, out / "model.zip", final_episodes, final_seed, env_kwargs,
                                                  progress)
@@ -289,6 +305,65 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
         print(f"learning curve not drawn: {e}", file=sys.stderr)
     print(json.dumps(summary))
     return out
+
+
+def add_demonstrations(model, venv, env_id: str, env_kwargs: dict, controller: str, steps: int, seed: int,
+                       progress: bool = False) -> dict:
+    """Put ``steps`` transitions of a classical ``controller`` (a name of ``artic evaluate --controller``) into
+    the replay buffer of the off-policy ``model`` before it learns (SAC from demonstrations, the simplest form:
+    the transitions are ordinary replay samples, replaced first-in first-out like the agent's own).
+
+    The demonstrator drives a native vector env with as many environments as the training env (the buffer's
+    layout), on seeds from ``seed``. Stored as SB3 stores its own: raw observations and rewards (the
+    VecNormalize wrapper ``venv`` normalises them when sampling; its observation statistics are updated with
+    the demonstration observations), actions rescaled to [-1, 1], the final observation of an episode as its
+    next observation, and time-outs marked as truncations. Returns the demonstrations' summary (episodes,
+    success rate)."""
+    import gymnasium as gym
+
+    from .evaluate import make
+    buf = model.replay_buffer
+    n = int(buf.n_envs)
+    if steps < n:
+        raise ValueError(f"demonstrations: steps must be >= the training env count {n}, got {steps}")
+    env = gym.make_vec(env_id, num_envs=n, vector_kwargs={"autoreset_mode": gym.vector.AutoresetMode.SAME_STEP},
+                       **env_kwargs)
+    ctrl = make(controller, env)
+    space = env.single_action_space
+    t0 = time.time()
+    obs, _ = env.reset(seed=seed)
+    ctrl.reset()
+    episodes = successes = 0
+    iters = -(-steps // n)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=iters * n, desc=f"demonstrations ({controller})", unit="step", leave=False)
+    try:
+        for _ in range(iters):
+            a = np.clip(np.asarray(ctrl(obs), dtype=np.float32).reshape(n, -1), space.low, space.high)
+            nobs, r, term, trunc, infos = env.step(a)
+            done = term | trunc
+            next_obs = np.array(nobs, copy=True)
+            if done.any():
+                next_obs[done] = np.stack([infos["final_obs"][i] for i in np.flatnonzero(done)])
+                fi = infos["final_info"]
+                episodes += int(done.sum())
+                successes += int(np.asarray(fi["is_success"])[done].sum())
+                ctrl.reset(done)
+            if venv.norm_obs:
+                venv.obs_rms.update(obs)
+            buf.add(obs, next_obs, model.policy.scale_action(a), r, done,
+                    [{"TimeLimit.truncated": bool(trunc[i] and not term[i])} for i in range(n)])
+            obs = nobs
+            if bar is not None:
+                bar.update(n)
+    finally:
+        if bar is not None:
+            bar.close()
+        env.close()
+    return {"controller": controller, "steps": iters * n, "episodes": episodes, "seed": seed,
+            "success_rate": successes / episodes if episodes else None, "wall_time_s": round(time.time() - t0, 1)}
 
 
 FINAL_EVAL_KEYS = ("success_rate", "success_rate_ci95", "success_rate_wilson95", "failure_rates",

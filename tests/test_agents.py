@@ -178,3 +178,70 @@ def test_train_seeds_from_the_command_line(tmp_path, capsys):
     md = (grp / "seeds_summary.md").read_text()
     assert "| seed | run | success |" in md and "IQM" in md and "(median)" in md
     assert "IQM" in capsys.readouterr().out
+
+
+def test_demonstrations_fill_the_replay_buffer_as_sb3_stores_its_own_transitions():
+    """add_demonstrations stores what an independent rollout of the same controller on the same seeds sees:
+    raw observations and rewards, actions rescaled to [-1, 1], the final observation (not the reset one) as
+    the next observation of an episode's last step, and time-outs marked as truncations."""
+    import gymnasium as gym
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from artic_agents.evaluate import make
+    from artic_agents.train import add_demonstrations, make_training_env
+    kw = {"max_episode_steps": 15}
+    venv = VecNormalize(make_training_env("ArticBrakeBend-v0", 2, 0, kw), norm_obs=True, norm_reward=False)
+    model = SAC("MlpPolicy", venv, buffer_size=100, learning_starts=0, seed=0)
+    summary = add_demonstrations(model, venv, "ArticBrakeBend-v0", kw, "ebs", 40, seed=123)
+    assert summary["steps"] == 40 and summary["episodes"] == 2 * (20 // 15) and summary["seed"] == 123
+    buf = model.replay_buffer
+    assert buf.pos == 20 and not buf.full
+    env = gym.make_vec("ArticBrakeBend-v0", num_envs=2,
+                       vector_kwargs={"autoreset_mode": gym.vector.AutoresetMode.SAME_STEP}, **kw)
+    ctrl = make("ebs", env)
+    obs, _ = env.reset(seed=123)
+    ctrl.reset()
+    space = env.single_action_space
+    for t in range(20):
+        a = np.clip(np.asarray(ctrl(obs), np.float32), space.low, space.high)
+        nobs, r, term, trunc, infos = env.step(a)
+        np.testing.assert_allclose(buf.observations[t], obs, rtol=0, atol=1e-6)
+        np.testing.assert_allclose(buf.actions[t], 2.0 * (a - space.low) / (space.high - space.low) - 1.0, atol=1e-6)
+        np.testing.assert_allclose(buf.rewards[t], r, rtol=1e-6, atol=1e-6)
+        done = term | trunc
+        np.testing.assert_array_equal(buf.dones[t], done)
+        np.testing.assert_array_equal(buf.timeouts[t], trunc & ~term)
+        for i in range(2):
+            want = infos["final_obs"][i] if done[i] else nobs[i]
+            np.testing.assert_allclose(buf.next_observations[t, i], want, rtol=0, atol=1e-6)
+        if done.any():
+            ctrl.reset(done)
+            assert t == 14 and not np.allclose(buf.next_observations[t], nobs)  # the reset obs is not stored
+        obs = nobs
+    # the observation statistics saw the demonstrations
+    assert venv.obs_rms.count > 20
+
+
+
+def test_demonstrations_are_refused_for_ppo(tmp_path):
+    cfg = tmp_path / "ppo.yaml"
+    cfg.write_text(yaml.safe_dump({"ArticBrakeBend-v0": {**TINY["ppo"],
+                                                         "demonstrations": {"controller": "ebs", "steps": 8}}}))
+    with pytest.raises(ValueError, match="only SAC"):
+        train("ArticBrakeBend-v0", "ppo", config=cfg, out=tmp_path / "run", progress=False)
+
+
+def test_train_set_overrides_env_keywords_and_checks_them_before_training(tmp_path, capsys):
+    from artic_env.cli import main
+    cfg = tiny_config(tmp_path, "ArticReverse-v0", "ppo")
+    assert main(["train", "ArticReverse-v0", "--config", str(cfg), "--set", "vehicle=nope", "--out",
+                 str(tmp_path / "bad"), "--quiet"]) == 2
+    assert "--set: unknown vehicle 'nope'" in capsys.readouterr().err and not (tmp_path / "bad").exists()
+    assert main(["train", "ArticReverse-v0", "--config", str(cfg), "--set", "vehicle=car-trailer", "--out",
+                 str(tmp_path / "run"), "--quiet"]) == 0
+    run_cfg = yaml.safe_load((tmp_path / "run" / "config.yaml").read_text())
+    assert run_cfg["run"]["env_kwargs"] == {"vehicle": "car-trailer"}
+    # the model was trained on the car and trailer: evaluating it on the default vehicle is refused
+    with pytest.raises(ValueError, match="trained on vehicle 'car-trailer'"):
+        evaluate("ArticReverse-v0", str(tmp_path / "run" / "model.zip"), episodes=2)

@@ -25,8 +25,21 @@ ArticBrakeBend-v0:
   # see ArticReverse-v0: a step's reward is small beside SAC's initial entropy bonus
   normalize: {norm_reward: true}
   ent_coef: auto_0.1
-ArticTrailerSteer-v0: {}
-ArticSplitBrake-v0: {}
+  # 12 min without demonstrations levelled off at 55-70 % (evaluations from 0.4M steps on): the replay
+  # buffer starts with 200k steps of EBS (agents/train.py add_demonstrations), the budget is 28 min
+  demonstrations: {controller: ebs, steps: 200000}
+  timesteps: 4000000
+  max_minutes: 28
+ArticTrailerSteer-v0:
+  # 12 min without demonstrations: 0.345 m mean maximum off-tracking against the law's 0.030 m
+  demonstrations: {controller: path-following, steps: 100000}
+  timesteps: 3000000
+  max_minutes: 20
+ArticSplitBrake-v0:
+  # 12 min without demonstrations levelled off near 60 %; EBS (48.7 %) is the best classical demonstrator
+  demonstrations: {controller: ebs, steps: 100000}
+  timesteps: 4000000
+  max_minutes: 28
 ArticLaneChange-v0: {}
 ArticReverse-v0:
   gamma: 0.995
@@ -35,3 +48,8 @@ ArticReverse-v0:
   # Normalised rewards and an entropy coefficient from 0.1 (still tuned automatically):
   normalize: {gamma: 0.995, norm_reward: true}
   ent_coef: auto_0.1
+  # ... and still never docked in 1.1M steps (12 min): the replay buffer starts with 200k steps of the
+  # reversing LQR (91 % docked), the budget is 28 min
+  demonstrations: {controller: lqr, steps: 200000}
+  timesteps: 4000000
+  max_minutes: 28
