@@ -1,11 +1,11 @@
 env_id: ArticBrakeBend-v0
 algo: ppo
-seed: 0
-timesteps: 11671488
+seed: 1
+timesteps: 13641216
 max_minutes: 28
 run:
   n_envs: 64
-  timesteps: 11671488
+  timesteps: 13641216
   max_minutes: 28
   eval_freq: 250000
   eval_episodes: 64
@@ -29,4 +29,4 @@ hyperparameters:
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
-shipped_from: ArticBrakeBend-v0_ppo_s0/model.zip
+shipped_from: ArticBrakeBend-v0_ppo_s1/model.zip
