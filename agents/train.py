@@ -196,10 +196,12 @@ def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike,
 def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = None, seed: int = 0,
           out: str | os.PathLike | None = None, resume: str | os.PathLike | None = None,
           max_minutes: float | None = None, progress: bool = True, command: str | None = None,
-          final_eval_episodes: int | None = None, env_kwargs: dict | None = None) -> Path:
+          final_eval_episodes: int | None = None, env_kwargs: dict | None = None, after_eval=None) -> Path:
     """One training run (see the module docstring); returns its folder. ``final_eval_episodes`` overrides the
     config's run key of that name (0: no final evaluation); ``env_kwargs`` (``artic train --set``) update the
-    config's env keywords and are recorded with them in the run's config.yaml."""
+    config's env keywords and are recorded with them in the run's config.yaml. ``after_eval``: an SB3 callback
+    run after each periodic evaluation (``EvalCallback``'s ``callback_after_eval``, its ``parent``; returning
+    False stops training): ``agents.search`` reports the evaluations to Optuna's pruner with it."""
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
@@ -252,7 +254,7 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
         print(f"artic train: warning: {warnings[-1]}", file=sys.stderr)
     eval_cb = EvalCallback(eval_env, n_eval_episodes=int(run.get("eval_episodes", 32)), eval_freq=eval_freq,
                            best_model_save_path=str(out / "best"), log_path=str(out / "eval"), deterministic=True,
-                           verbose=0)
+                           verbose=0, callback_after_eval=after_eval)
     callbacks = [
         CheckpointCallback(save_freq=max(int(run.get("checkpoint_freq", 500_000)) // n_envs, 1),
                            save_path=str(out / "checkpoints"), name_prefix="model", save_vecnormalize=True),
