@@ -436,7 +436,8 @@ def _sampler(spec: dict):
 
 def tune_ppo(env_id: str, samples: int, space=None, config=None, timesteps: int | None = None, seed: int = 0,
              out=None, num_env_runners: int = 0, envs_per_runner: int | None = None, address: str | None = None,
-             max_concurrent: int | None = None, num_cpus: int | None = None, command: str | None = None) -> dict:
+             max_concurrent: int | None = None, num_cpus: int | None = None, command: str | None = None,
+             env_kwargs: dict | None = None) -> dict:
     """A Tune sweep of ``samples`` trials over the ranges of ``space`` (default configs/tune/ppo.yaml); each
     trial is the PPO of :func:`train` (same hyperparameter file, same env runners) stopped at ``timesteps``
     env steps and scored by its success rate over the last 100 episodes. Writes ``tune_summary.json``

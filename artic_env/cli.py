@@ -9,7 +9,9 @@
 - ``artic train ENV_ID [--algo ppo|sac] [--seed S | --seeds S ...] [--backend sb3|rllib] ...`` (``agents/train.py``,
   ``agents/rllib.py``) and ``artic evaluate ENV_ID --controller C [--label L] ... [--json P] [--csv P] [--plot P]
   [--compare P] [--set K=V]`` (``agents/evaluate.py``);
-- ``artic tune ENV_ID --algo ppo --samples S [--space YAML] ...``: a Ray Tune sweep (the ray extra).
+- ``artic tune ENV_ID --algo ppo|sac --trials N [--trial-minutes M] [--space YAML] [--out DIR] ...``: an Optuna
+  search of stable-baselines3 hyperparameters (``agents/search.py``); ``artic tune ENV_ID --backend rllib
+  --samples S ...`` (or ``--samples`` without ``--backend``): a Ray Tune sweep of RLlib PPO (the ray extra).
 
 Bad input gives one line ``artic: error: ...`` naming the argument, and a non-zero exit status (2 for
 input, 1 for a run that failed); output paths are checked before a run starts. ``--debug`` (before or
@@ -351,11 +353,64 @@ def _check_train_common(args) -> None:
 
 
 def cmd_tune(args) -> int:
+    """``artic tune``: an Optuna search over stable-baselines3 runs (``--backend sb3``, ``agents/search.py``) or a
+    Ray Tune sweep of RLlib PPO (``--backend rllib``, ``agents/rllib.py``). Without ``--backend``: rllib when
+    ``--samples`` is given (the command before the sb3 search existed), else sb3."""
     _check_env_id(args.env_id)
+    backend = args.backend or ("rllib" if args.samples is not None else "sb3")
+    if backend == "rllib":
+        return cmd_tune_rllib(args)
+    if args.samples is not None:
+        raise CliError("--samples: the rllib backend's trial count; with --backend sb3 give --trials")
+    given = [o for o, v in (("--num-env-runners", args.num_env_runners), ("--envs-per-runner", args.envs_per_runner),
+                            ("--address", args.address), ("--max-concurrent", args.max_concurrent)) if v is not None]
+    if given:
+        raise CliError(f"{given[0]}: only with --backend rllib")
+    if args.trials is None:
+        raise CliError("--trials: required (how many trials to run; with --out of an earlier search: how many more)")
+    if args.trials < 1:
+        raise CliError(f"--trials: must be >= 1, got {args.trials}")
+    if args.trial_minutes is not None and not args.trial_minutes > 0:
+        raise CliError(f"--trial-minutes: must be > 0, got {args.trial_minutes}")
+    try:
+        from artic_agents.search import DEFAULT_TRIAL_MINUTES, load_space, search
+        import optuna  # noqa: F401
+        import stable_baselines3  # noqa: F401
+    except ImportError as e:  # the train extra is missing
+        raise CliError(f"artic tune needs the train extra (pip install 'artic-env[train]'): {e}") from None
+    _check_train_common(args)
+    if args.space is not None and not Path(args.space).is_file():
+        raise CliError(f"--space {args.space}: no such file")
+    try:
+        load_space(args.env_id, args.algo, args.space)
+    except (ValueError, TypeError, AttributeError, OSError) as e:
+        raise CliError(f"--space: {e}") from None
+    if args.out and (Path(args.out) / "study.db").exists():
+        print(f"artic tune: continuing the search in {args.out}", file=sys.stderr)
+    study = search(args.env_id, args.algo, args.trials, space=args.space, config=args.config,
+                   timesteps=args.timesteps,
+                   trial_minutes=DEFAULT_TRIAL_MINUTES if args.trial_minutes is None else args.trial_minutes,
+                   seed=args.seed, out=args.out, progress=not args.quiet, command="artic " + " ".join(sys.argv[1:]))
+    if not any(t.state.name == "COMPLETE" for t in study.trials):
+        print("artic: error: no trial completed (trials.csv has their states; a failed trial's error is in its "
+              "progress line and its folder's train.log)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def cmd_tune_rllib(args) -> int:
     if args.algo != "ppo":
-        raise CliError(f"--algo: artic tune sweeps ppo only, got {args.algo}")
-    if args.samples < 1:
-        raise CliError(f"--samples: must be >= 1, got {args.samples}")
+        raise CliError(f"--algo: the rllib backend of artic tune sweeps ppo only, got {args.algo}")
+    for opt, v in (("--trial-minutes", args.trial_minutes), ("--quiet", args.quiet or None)):
+        if v is not None:
+            raise CliError(f"{opt}: only with --backend sb3")
+    if args.samples is not None and args.trials is not None:
+        raise CliError("--samples and --trials: give one of them (the same count for the rllib backend)")
+    samples = args.samples if args.samples is not None else args.trials
+    if samples is None:
+        raise CliError("--samples: required with --backend rllib (trials, times each grid value)")
+    if samples < 1:
+        raise CliError(f"--samples: must be >= 1, got {samples}")
     if args.max_concurrent is not None and args.max_concurrent < 1:
         raise CliError(f"--max-concurrent: must be >= 1, got {args.max_concurrent}")
     _check_ray_options(args)
@@ -369,7 +424,7 @@ def cmd_tune(args) -> int:
         raise CliError(f"--space {args.space or '(default)'}: {e}") from None
     _require_ray_extra()
     from artic_agents.rllib import tune_ppo
-    tune_ppo(args.env_id, args.samples, space=args.space, config=args.config, timesteps=args.timesteps,
+    tune_ppo(args.env_id, samples, space=args.space, config=args.config, timesteps=args.timesteps,
              seed=args.seed, out=args.out, num_env_runners=args.num_env_runners or 0,
              envs_per_runner=args.envs_per_runner, address=args.address, max_concurrent=args.max_concurrent,
              command="artic " + " ".join(sys.argv[1:]))
@@ -484,17 +539,26 @@ def _parser() -> argparse.ArgumentParser:
                         "vehicle=b-double (repeatable; recorded in the run's config.yaml)")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)
-    p = sub.add_parser("tune", parents=[dbg], help="a Ray Tune sweep of PPO (RLlib) hyperparameters, scored by the "
-                       "task's success rate (the ray extra)")
+    p = sub.add_parser("tune", parents=[dbg], help="hyperparameter search: Optuna over stable-baselines3 PPO or SAC "
+                       "runs (default), or a Ray Tune sweep of RLlib PPO (--backend rllib, the ray extra)")
     p.add_argument("env_id")
-    p.add_argument("--algo", choices=("ppo",), default="ppo")
-    p.add_argument("--samples", type=int, required=True, help="trials (times each grid value)")
-    p.add_argument("--space", help="search space YAML (default: the package's configs/tune/ppo.yaml)")
-    p.add_argument("--config", help="hyperparameter YAML the sweep starts from (default: configs/agents/ppo.yaml)")
+    p.add_argument("--backend", choices=("sb3", "rllib"),
+                   help="sb3: an Optuna search, each trial an artic train run (agents/search.py); rllib: a Ray Tune "
+                        "sweep (agents/rllib.py). Default: rllib when --samples is given, else sb3")
+    p.add_argument("--algo", choices=("ppo", "sac"), default="ppo", help="ppo or sac (rllib: ppo)")
+    p.add_argument("--trials", type=int, help="sb3: trials to run (with --out of an earlier search: trials to add)")
+    p.add_argument("--trial-minutes", type=float,
+                   help="sb3: wall-time limit of each trial's training (default 3; validation comes on top)")
+    p.add_argument("--samples", type=int, help="rllib: trials (times each grid value)")
+    p.add_argument("--space", help="search space YAML (default: the package's configs/agents/search/ALGO.yaml; "
+                                   "rllib: configs/tune/ppo.yaml)")
+    p.add_argument("--config", help="hyperparameter YAML the search starts from (default: configs/agents/ALGO.yaml)")
     p.add_argument("--timesteps", type=int, help="environment steps per trial (default from the config)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", help="sweep folder (default runs/ENV_ppo_tune_sSEED_TIME)")
-    p.add_argument("--max-concurrent", type=int, help="trials at once (default: as many as the CPUs allow)")
+    p.add_argument("--seed", type=int, default=0, help="training seed of every trial, and the sampler's seed")
+    p.add_argument("--out", help="search folder (default runs/ENV_ALGO_search_sSEED_TIME; rllib "
+                                 "runs/ENV_ppo_tune_sSEED_TIME); sb3: a folder with a study.db continues that search")
+    p.add_argument("--quiet", action="store_true", help="sb3: no progress bar of the validation")
+    p.add_argument("--max-concurrent", type=int, help="rllib: trials at once (default: as many as the CPUs allow)")
     ray_options(p, runners_default="0: sampling in each trial's own process")
     p.set_defaults(func=cmd_tune)
     p = sub.add_parser("evaluate", parents=[dbg], help="evaluate controllers on a fixed set of episodes")
