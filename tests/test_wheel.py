@@ -63,6 +63,8 @@ def test_wheel_contents(installed):
     assert "artic_env/configs/envs/ArticBrakeBend-v0.yaml" in names
     assert "artic_env/configs/scenarios/_defaults.yaml" in names
     assert "artic_env/configs/agents/ppo.yaml" in names
+    assert {"artic_env/configs/agents/search/ppo.yaml", "artic_env/configs/agents/search/sac.yaml",
+            "artic_agents/search.py"} <= set(names)
     assert {"artic_env/configs/pbs/au-pbs.yaml", "artic_env/configs/pbs/se-hct.yaml",
             "artic_env/configs/pbs/published.yaml"} <= set(names)
     assert "artic_env/configs/tune/ppo.yaml" in names
