@@ -388,7 +388,8 @@ def plot_history(study, path: Path, title: str) -> None:
     ax.set_xlabel("trial" + (" (grey lines: pruned or failed)" if others else ""))
     ax.set_ylabel(study.user_attrs["objective"]["metric"])
     ax.set_title(title, fontsize=10)
-    ax.legend()
+    if done:
+        ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=90)
 
