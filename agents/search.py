@@ -385,6 +385,8 @@ def plot_history(study, path: Path, title: str) -> None:
     others = [t.number for t in study.trials if t.state.name in ("PRUNED", "FAIL")]
     for n in others:
         ax.axvline(n, color="0.8", lw=1, zorder=0)
+    from matplotlib.ticker import MaxNLocator
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("trial" + (" (grey lines: pruned or failed)" if others else ""))
     ax.set_ylabel(study.user_attrs["objective"]["metric"])
     ax.set_title(title, fontsize=10)
