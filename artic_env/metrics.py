@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 
 from .dynamics import T_FZQS, State, articulation
-from .dynamics.common import side_lifted, wrap_angle_jit
+from .dynamics.common import side_lifted, wrap_angle_fast
 from .dynamics.params import Params
 from .roads import closest_on_polyline
 
@@ -129,6 +129,26 @@ def _seg_heading(buf, n, k, count):
 
 
 @njit(cache=True, error_model="numpy")
+def trail_closest_row(buf, n, c, px, py, hint, back, ahead, full, look):
+    """``PathHistory.closest`` for environment ``n`` (its trail ``buf[n]`` of ``c`` points) and one point: signed
+    distance (left +), blended heading, turn direction and closest segment (the compiled frame calls it per
+    environment; ``_trail_closest`` loops it over the batch)."""
+    last = c - 2  # last valid segment
+    lo = 0 if full else min(max(hint - back, 0), max(last, 0))
+    hi = last if full else min(hint + ahead, last)
+    bj, bt, d2, sg = closest_on_polyline(buf, n, lo, hi + 1, px, py)
+    # heading blended between neighbouring chords so that it varies smoothly along the trail
+    hj = _seg_heading(buf, n, bj, c)
+    if bt < 0.5:
+        heading = hj + (bt - 0.5) * wrap_angle_fast(hj - _seg_heading(buf, n, bj - 1, c))
+    else:
+        heading = hj + (bt - 0.5) * wrap_angle_fast(_seg_heading(buf, n, bj + 1, c) - hj)
+    dh = wrap_angle_fast(_seg_heading(buf, n, bj + look, c) - _seg_heading(buf, n, bj - look, c))
+    turn = (1.0 if dh > 0 else -1.0) if abs(dh) > 1e-3 else 1.0
+    return sg * math.sqrt(d2), heading, turn, bj
+
+
+@njit(cache=True, error_model="numpy")
 def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
     N = buf.shape[0]
     left = np.empty(N)
@@ -136,19 +156,6 @@ def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
     turn = np.empty(N)
     idx = np.empty(N, np.int64)
     for n in range(N):
-        last = count[n] - 2  # last valid segment
-        lo = 0 if full else min(max(hint[n] - back, 0), max(last, 0))
-        hi = last if full else min(hint[n] + ahead, last)
-        bj, bt, d2, sg = closest_on_polyline(buf, n, lo, hi + 1, pts[n, 0], pts[n, 1])
-        left[n] = sg * math.sqrt(d2)
-        # heading blended between neighbouring chords so that it varies smoothly along the trail
-        c = count[n]
-        hj = _seg_heading(buf, n, bj, c)
-        if bt < 0.5:
-            heading[n] = hj + (bt - 0.5) * wrap_angle_jit(hj - _seg_heading(buf, n, bj - 1, c))
-        else:
-            heading[n] = hj + (bt - 0.5) * wrap_angle_jit(_seg_heading(buf, n, bj + 1, c) - hj)
-        dh = wrap_angle_jit(_seg_heading(buf, n, bj + look, c) - _seg_heading(buf, n, bj - look, c))
-        turn[n] = (1.0 if dh > 0 else -1.0) if abs(dh) > 1e-3 else 1.0
-        idx[n] = bj
+        left[n], heading[n], turn[n], idx[n] = trail_closest_row(buf, n, count[n], pts[n, 0], pts[n, 1], hint[n], back,
+                                                                 ahead, full, look)
     return left, heading, turn, idx

@@ -14,6 +14,7 @@ from its own degrees of freedom, plus heights, pitch and the full body velocitie
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -207,9 +208,30 @@ def check_inputs(inputs: Inputs, params: Params) -> None:
             raise ValueError(f"inputs.{name} is not finite in environment {idx[0]} (index {tuple(idx[1:])})")
 
 
+THREADS_ENV = "ARTIC_THREADS"
+
+
+def resolve_threads(threads=None, where: str = "threads") -> int:
+    """The number of threads the kernel steps on: ``threads`` if given, else the ``ARTIC_THREADS`` environment
+    variable, else 1 (one thread: the default). ValueError for anything but a whole number >= 1."""
+    src = "threads"
+    if threads is None:
+        threads, src = os.environ.get(THREADS_ENV, "1"), f"the {THREADS_ENV} environment variable"
+    try:
+        n = int(threads)
+        ok = not isinstance(threads, bool) and float(threads) == n and n >= 1
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise ValueError(f"{where}: {src} must be a whole number >= 1 (threads the dynamics kernel steps on), "
+                         f"got {threads!r}")
+    return n
+
+
 def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
-         substeps: int = DEFAULT_SUBSTEPS) -> State:
-    """Advance all environments by ``dt`` (pure: the input state is not modified).
+         substeps: int = DEFAULT_SUBSTEPS, threads: int = 1) -> State:
+    """Advance all environments by ``dt`` (pure: the input state is not modified). ``threads`` > 1 runs the
+    environments on that many threads (numba's parallel kernel; the same numbers, environment by environment).
 
     Raises :class:`NonFiniteStateError` naming the first environment whose state is not finite."""
     check_inputs(inputs, params)

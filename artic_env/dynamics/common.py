@@ -38,6 +38,17 @@ def wrap_angle(a):
 
 
 wrap_angle_jit = njit(cache=True, error_model="numpy")(wrap_angle)  # the same, for compiled code
+_TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def wrap_angle_fast(a):
+    """``wrap_angle`` bit for bit, without the floating-point remainder when ``a + pi`` is already in [0, 2 pi)
+    (there the remainder returns its argument unchanged)."""
+    x = a + math.pi
+    if 0.0 <= x < _TWO_PI:
+        return x - math.pi
+    return x % _TWO_PI - math.pi
 
 
 def side_lifted(fz, axle_unit) -> np.ndarray:

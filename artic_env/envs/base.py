@@ -37,8 +37,9 @@ from ..control.driver import Driver, DriverGains
 from ..dynamics.common import wrap_angle
 from ..dynamics.params import Params, build_params
 from ..metrics import PathHistory, ltr, rollover_flags
-from ..roads import Route, RouteBatch
+from ..roads import Projection, Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
+from . import kernels
 from .frame import Frame, ObsBlock, block_size
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
@@ -46,6 +47,8 @@ ENV_CONFIG_DIR = CONFIG_DIR / "envs"
 # ArticBrakeBend-v0's road exit without a unit rotating away (appended, so the older codes keep their values)
 FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover", "plough_out")
 FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
+# the compiled frame's key in PathHistory.hints: (N, U - 1) trail indices of the trailing units' rear ends
+TRAIL_HINT_KEY = ("rear", "compiled")
 
 
 # -- arguments: defaults and their domains (configs/envs/<ENV_ID>.yaml) -------------------------------
@@ -235,19 +238,23 @@ class ArticTask:
     observation_blocks: tuple[ObsBlock, ...] = ()
 
     def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
-                 **kwargs):
+                 compiled: bool = True, threads: int | None = None, **kwargs):
         config = load_env_config(self.env_id)
         cfg = dict(config["params"])
         for k, v in kwargs.items():
             if k not in cfg:
-                raise TypeError(f"{self.env_id}: unknown keyword argument {k!r}; known: vehicle, model, "
-                                f"render_mode, {', '.join(sorted(cfg))}")
+                raise TypeError(f"{self.env_id}: unknown keyword argument {k!r}; known: vehicle, model, compiled, "
+                                f"threads, render_mode, {', '.join(sorted(cfg))}")
             cfg[k] = _check_value(self.env_id, k, v, cfg[k], config["domains"].get(k))
         check_constraints(self.env_id, cfg, config["constraints"])
         if model not in dyn.MODELS:
             raise ValueError(f"{self.env_id}: model {model!r} is not available (built: {', '.join(dyn.MODELS)})")
         if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"{self.env_id}: num_envs must be a positive integer, got {num_envs!r}")
+        if not isinstance(compiled, (bool, np.bool_)):
+            raise ValueError(f"{self.env_id}: compiled must be true or false, got {compiled!r}")
+        self.compiled = bool(compiled)
+        self.threads = dyn.resolve_threads(threads, self.env_id)
         self.cfg = cfg
         self.model = model
         self.vehicle = load_vehicle(vehicle if vehicle is not None else cfg["vehicle"])
@@ -285,12 +292,17 @@ class ArticTask:
         self.max_off = np.zeros((self.N, self.U - 1))
         self.frame: Frame | None = None  # built by the first reset
         self.last_info: dict = {}
+        self._all_rows = np.arange(self.N)
         self.setup()
+        self.setup_compiled()
         self._layout = self._observation_layout()
 
     # -- hooks for the environment modules -----------------------------------------------------
     def setup(self) -> None:
         """Allocate task-specific arrays (called at the end of __init__)."""
+
+    def setup_compiled(self) -> None:
+        """Arrays the task's compiled twins need (called after ``setup``)."""
 
     def default_route(self) -> Route:
         raise NotImplementedError
@@ -378,7 +390,7 @@ class ArticTask:
         self.steps[idx] = 0
         self.max_art[idx] = 0.0
         self.max_off[idx] = 0.0
-        if self.frame is None or mask.all():
+        if self.frame is None or mask.all() or self.compiled:  # (the compiled frame computes only the rows reset)
             self.frame = self.build_frame(mask, geo)
         else:  # the other environments keep their frame (and the trail's search hints)
             saved = {k: v.copy() for k, v in self.trail.hints.items()}
@@ -386,6 +398,35 @@ class ArticTask:
             for k, v in saved.items():
                 self.trail.hints[k][~mask] = v[~mask]
             self.frame = self.frame.merge(new, mask)
+
+    def snapshot_rows(self, idx) -> dict:
+        """The per-environment state of environments ``idx`` (their rows of every array attribute with the
+        environment index first, of the episode parameters, the trail and the state, and the frame), for
+        ``restore_rows``: the native vector env's NEXT_STEP resets environments before a step that must leave them
+        at their reset, without sampling their episodes twice."""
+        idx = np.asarray(idx, dtype=np.int64)
+        arrays = []
+        for owner in (self, self.trail, self.driver):
+            for k, v in vars(owner).items():
+                if isinstance(v, np.ndarray) and v.ndim and v.shape[0] == self.N:
+                    arrays.append((owner, k, None, v[idx].copy()))
+                elif isinstance(v, dict):
+                    for kk, vv in v.items():
+                        if isinstance(vv, np.ndarray) and vv.ndim and vv.shape[0] == self.N:
+                            arrays.append((owner, k, kk, vv[idx].copy()))
+        return {"idx": idx, "arrays": arrays, "state": self.state.select(idx), "frame": self.frame}
+
+    def restore_rows(self, snap: dict) -> None:
+        """Environments ``snap["idx"]`` back to their state in ``snap`` (``snapshot_rows``), the others as they are;
+        the frame's rows of those environments are the snapshot frame's."""
+        idx = snap["idx"]
+        for owner, k, kk, rows in snap["arrays"]:
+            arr = getattr(owner, k) if kk is None else getattr(owner, k).get(kk)
+            if arr is not None:
+                arr[idx] = rows
+        for j, i in enumerate(idx):  # (the state is the step's new one, referenced only by its frame)
+            self.state.assign(int(i), snap["state"], j)
+        self.frame = self.frame.merge_rows(snap["frame"], idx, self.state)
 
     def _update_static(self, idx) -> np.ndarray:
         fz = self.driver.static_fz.copy()
@@ -424,18 +465,38 @@ class ArticTask:
     def step(self, action):
         a = self.check_action(action)
         prev = self.frame
-        inputs = self.apply_action(a)
-        self.state = dyn.step(self.state, inputs, self.params, self.dt, self.substeps)
+        fast = self.compiled
+        inputs = self.apply_action_compiled(a) if fast and self.has_compiled("apply_action_compiled") \
+            else self.apply_action(a)
+        self.state = dyn.step(self.state, inputs, self.params, self.dt, self.substeps, threads=self.threads)
         self.steps += 1
         self.frame = frame = self.build_frame()
-        self.max_art = np.maximum(self.max_art, np.abs(np.degrees(frame.articulation)))
-        self.max_off = np.maximum(self.max_off, np.abs(frame.offtracking))
-        info = self.common_info(frame)
-        reward, terminated, success = self.evaluate(prev, frame, info)
+        if fast:
+            info = self._common_info_compiled(frame)
+        else:
+            self.max_art = np.maximum(self.max_art, np.abs(np.degrees(frame.articulation)))
+            self.max_off = np.maximum(self.max_off, np.abs(frame.offtracking))
+            info = self.common_info(frame)
+        if fast and self.has_compiled("evaluate_compiled"):
+            reward, terminated, success = self.evaluate_compiled(prev, frame, info)
+        else:
+            reward, terminated, success = self.evaluate(prev, frame, info)
         truncated = (self.steps >= self.max_steps) & ~terminated
         info["is_success"] = success
         self.last_info = info
         return self.observe(), reward.astype(np.float64), terminated, truncated, info
+
+    # -- the compiled path ---------------------------------------------------------------------
+    # A task may define compiled twins of its numpy hooks (same numbers, bit for bit; used when ``compiled``):
+    # ``apply_action_compiled(a)``, ``evaluate_compiled(prev, frame, info)`` and
+    # ``frame_fields_compiled(base, prev, reset, rows, partial)`` (the task's frame fields of environments
+    # ``rows`` only; with ``partial`` the other rows keep the previous frame's values).
+    def has_compiled(self, name: str) -> bool:
+        return getattr(type(self), name, None) is not None
+
+    apply_action_compiled = None
+    evaluate_compiled = None
+    frame_fields_compiled = None
 
     # -- the frame -----------------------------------------------------------------------------
     def build_frame(self, reset: np.ndarray | None = None, geo: dict | None = None,
@@ -443,7 +504,10 @@ class ArticTask:
         """The frame of the current state. After a step (``reset`` None) the lead point's trail grows first
         (unless ``grow_trail`` is false: a caller that keeps the trail itself) and every search starts from
         the last frame's hints; at a reset the environments in ``reset`` are searched on their whole route
-        and trail."""
+        and trail (with ``compiled``, only those rows are computed and the others keep the last frame's
+        values; the numpy reference below computes every row, and ``reset_envs`` merges)."""
+        if self.compiled:
+            return self._build_frame_compiled(reset, geo, grow_trail)
         st, p = self.state, self.params
         prev = self.frame
         geo = dyn.geometry(st, p) if geo is None else geo
@@ -485,6 +549,93 @@ class ArticTask:
             rollover=rollover_flags(st, p), ltr=ltr(st, p), driver_steer=d.command(st, proj))
         base.update(self.frame_fields(base, prev, reset))
         return self.frame_cls.make(**base)
+
+    def _build_frame_compiled(self, reset, geo, grow_trail) -> Frame:
+        """``build_frame`` by the kernels of :mod:`.kernels`: one pass over the rows that change."""
+        st, p, N, U = self.state, self.params, self.N, self.U
+        prev = self.frame
+        geo = dyn.geometry(st, p) if geo is None else geo
+        grow = reset is None and grow_trail
+        if reset is None:
+            reset = np.zeros(N, bool)
+        partial = prev is not None and reset.any() and not reset.all()
+        search = reset if prev is not None else np.ones(N, bool)
+        rows = np.flatnonzero(reset) if partial else self._all_rows
+        d, g, tr, rt = self.driver, self.driver.gains, self.trail, self.routes
+        # the trail indices tracked for the trailing units' rear ends live with the trail (its append shifts them)
+        trail_hint = tr.hints.get(TRAIL_HINT_KEY)
+        first_trail = trail_hint is None
+        if first_trail:
+            trail_hint = tr.hints[TRAIL_HINT_KEY] = np.zeros((N, U - 1), np.int64)
+        ul = self.frame_unit_lane_errors
+        if prev is None:
+            out = dict(p_s=np.empty(N), p_lat=np.empty(N), p_hd=np.empty(N), p_k=np.empty(N),
+                       p_idx=np.zeros(N, np.int64), unit_lat=np.empty((N, 2 * U if ul else 0)),
+                       unit_idx=np.zeros((N, 2 * U if ul else 0), np.int64))
+        else:  # the hints (and, for a partial reset, every row not reset) from the last frame
+            pv = prev.preview
+            out = dict(p_s=pv.s.copy() if partial else np.empty(N), p_lat=pv.lateral.copy() if partial else np.empty(N),
+                       p_hd=pv.heading.copy() if partial else np.empty(N),
+                       p_k=pv.curvature.copy() if partial else np.empty(N), p_idx=pv.index.copy(),
+                       unit_lat=(prev.unit_lane_error.copy() if partial else np.empty((N, 2 * U))) if ul
+                       else np.empty((N, 0)),
+                       unit_idx=prev.unit_route_index.copy() if ul else np.zeros((N, 0), np.int64))
+        keep = (lambda name, shape, dtype=float: getattr(prev, name).copy()) if partial else \
+            (lambda name, shape, dtype=float: np.empty(shape, dtype))
+        C = self.C
+        out.update(front_s=keep("front_s", N), heading_error=keep("heading_error", N),
+                   off=keep("offtracking", (N, U - 1)), trail_hd=keep("trail_heading_error", (N, U - 1)),
+                   art=keep("articulation", (N, C)), art_rate=keep("articulation_rate", (N, C)),
+                   jack=keep("jackknife", N, bool), rollover=keep("rollover", (N, U), bool), ltr=keep("ltr", (N, U)))
+        steer_heading, steer_arg = np.zeros(N), np.zeros(N)
+        c_yaw, s_yaw = np.cos(st.yaw), np.sin(st.yaw)
+        kernels.frame_core(
+            rows, search, first_trail, grow, st.yaw, st.vel, st.tyre[..., dyn.T_FZQS], c_yaw, s_yaw, geo["cg"],
+            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading, rt.curvature, tr.buf,
+            tr.count, float(tr.ds), trail_hint, float(g.preview_m), d.window_back, d.window_ahead,
+            float(g.lateral_gain), float(g.soft_speed), float(g.heading_gain), ul, 6, 14,
+            float(self.cfg.get("jackknife_deg", np.inf)), out["p_s"], out["p_lat"], out["p_hd"], out["p_k"],
+            out["p_idx"], out["front_s"], out["heading_error"], out["unit_lat"], out["unit_idx"], out["off"],
+            out["trail_hd"], out["art"], out["art_rate"], out["jack"], out["rollover"], out["ltr"], steer_heading,
+            steer_arg)
+        driver_steer = steer_heading + np.arctan(steer_arg)
+        if partial:
+            driver_steer = np.where(reset, driver_steer, prev.driver_steer)
+        proj = Projection(out["p_s"], out["p_lat"], out["p_hd"], out["p_k"], out["p_idx"])
+        base = dict(
+            reset=reset.copy(), geo=geo, preview=proj, front_s=out["front_s"], lane_error=proj.lateral,
+            heading_error=out["heading_error"], unit_lane_error=out["unit_lat"] if ul else None,
+            unit_route_index=out["unit_idx"] if ul else None,
+            speed=st.vel[:, 0, 0], lateral_speed=st.vel[:, 0, 1], yaw_rate=st.vel[:, :, 2],
+            lateral_acceleration=st.acc[:, :, 1], tractor_acceleration=st.acc[:, 0, :],
+            articulation=out["art"], articulation_rate=out["art_rate"],
+            wheel_slip=st.tyre[..., dyn.T_SLIP].reshape(N, -1), trailer_steer=st.steer[:, self.trailer_steer_axles],
+            offtracking=out["off"], trail_heading_error=out["trail_hd"], jackknife=out["jack"],
+            rollover=out["rollover"], ltr=out["ltr"], driver_steer=driver_steer)
+        base["state"] = st
+        if self.has_compiled("frame_fields_compiled"):
+            own = self.frame_fields_compiled(base, prev, reset, rows, partial)
+            fields = {}
+        else:
+            own = {}
+            fields = self.frame_fields(base, prev, reset)
+            if partial:  # numpy frame fields of every row: the rows not reset keep the last frame's
+                fields = {k: np.where(reset.reshape((-1,) + (1,) * (np.ndim(v) - 1)), v, getattr(prev, k))
+                          for k, v in fields.items()}
+        del base["state"]
+        return self.frame_cls.make_owned({**base, **own}, state=st, **fields)
+
+    def _common_info_compiled(self, frame: Frame) -> dict:
+        """``common_info`` (and the running maxima of the step) in one kernel pass."""
+        N, C, U = self.N, self.C, self.U
+        art_deg, rollover_any = np.empty((N, C)), np.empty(N, bool)
+        max_art, max_off, speed_kmh = np.zeros(N), np.zeros(N), np.empty(N)
+        kernels.common_info(frame.articulation, frame.offtracking, frame.rollover, frame.speed, self.max_art,
+                            self.max_off, art_deg, rollover_any, max_art, max_off, speed_kmh)
+        return {
+            "articulation_deg": art_deg, "offtracking_m": frame.offtracking.copy(), "jackknife": frame.jackknife.copy(),
+            "rollover": rollover_any, "lane_error_m": frame.lane_error.copy(), "speed_kmh": speed_kmh,
+            "ltr": frame.ltr.copy(), "max_articulation_deg": max_art, "max_offtracking_m": max_off}
 
     @property
     def geo(self) -> dict:
@@ -542,6 +693,10 @@ class ArticTask:
         self._layout = out
         for b, sl in out:
             self._scale(b, sl)
+        # the gather plan of the compiled path: (block, slice, entries, multiplier or None, fixed divisor or None)
+        attr_scaled = [b for b, _ in out if b.gain is None and isinstance(b.scale, str) and b.scale not in self.cfg]
+        self._plan = [(b, sl, sl.stop - sl.start, b.gain, None if b in attr_scaled or b.gain is not None
+                       else self._scale(b, sl)) for b, sl in out]
         return out
 
     def _scale(self, b: ObsBlock, sl: slice) -> np.ndarray | float:
@@ -600,6 +755,26 @@ class ArticTask:
     def observe(self, frame: Frame | None = None) -> np.ndarray:
         """The observation (N, n) of ``frame`` (default: the current one), block by block."""
         f = self.frame if frame is None else frame
+        if self.compiled:  # the same operations, written into one array (no per-block temporaries)
+            N = self.N
+            obs = np.empty((N, self.observation_size))
+            for b, sl, n, gain, div in self._plan:
+                raw = getattr(f, b.source)
+                if b.index is not None:
+                    raw = raw[..., b.index]
+                if raw.ndim != 2:
+                    raw = raw.reshape(N, -1)
+                if raw.shape[1] != n:
+                    raise ValueError(f"{self.env_id}: observation block {b.name!r} declares {n} entries (size "
+                                     f"{b.size!r}) but frame field {b.source!r} has {raw.shape[1]}")
+                dst = obs[:, sl]
+                if gain is not None:
+                    np.multiply(raw, gain, out=dst)
+                else:
+                    np.divide(raw, self._scale(b, sl) if div is None else div, out=dst)
+                if b.clip is not None:
+                    np.clip(dst, -b.clip, b.clip, out=dst)
+            return obs
         parts = []
         for b, sl in self._layout:
             raw = getattr(f, b.source)

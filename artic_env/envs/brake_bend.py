@@ -140,13 +140,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from .. import dynamics as dyn
-from ..dynamics.common import wrap_angle
+from ..dynamics.common import wrap_angle, wrap_angle_fast
 from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, FAILURES, ArticTask
 from .frame import BRAKING_MOTION_BLOCKS, LANE_BLOCKS, Frame, ObsBlock
+from .kernels import DEG, curvature_ahead_rows, npclip, npmax, npmin, speed_control
 from .shells import ArticEnv, ArticVectorEnv
 
 CURVATURE_AHEAD_M = np.array([0.0, 10.0, 20.0, 40.0])  # observed curvature this far ahead of the preview point
@@ -391,6 +393,177 @@ class BrakeBendTask(ArticTask):
         info["max_lateral_deviation_m"] = self.max_dev.copy()
         info["stop_distance_m"] = np.where(success, frame.front_s - self.ep["brake_at_m"], -1.0)  # -1 until stopped
         return reward, (fail > 0) | success, success
+
+
+    # -- compiled twins of frame_fields, apply_action and evaluate (same numbers; see kernels.py) ------------
+    def setup_compiled(self):
+        c = self.cfg
+        self._group_size = np.array([m.sum() for m in self.groups], float)
+        self._steer_axle_mask = np.isin(np.arange(self.A), self.steer_axles_tractor)
+        self._eval_cfg = np.array([c["lane_half_width_m"], c["success_speed_kmh"], c["soft_articulation_deg"],
+                                   c["reward_speed"], c["reward_lane"], c["reward_time"], c["reward_articulation"],
+                                   c["reward_success"], c["reward_failure"], c["max_lateral_deviation_m"],
+                                   math.radians(c["jackknife_deg"]), c["locked_slip"]])
+
+    def frame_fields_compiled(self, base, prev, reset, rows, partial):
+        N, U = self.N, self.U
+        keep = (lambda name, shape: getattr(prev, name).copy()) if partial else (lambda name, shape: np.empty(shape))
+        out = {"group_slip": keep("group_slip", (N, self.G)), "curvature_ahead": keep("curvature_ahead", (N, 4)),
+               "brake_t0": keep("brake_t0", N), "pedal": keep("pedal", N),
+               "lateral_deviation": keep("lateral_deviation", N), "yaw_departure": keep("yaw_departure", (N, U))}
+        st, proj = base["state"], base["preview"]
+        _frame_fields_rows(rows, reset, prev is not None, prev.brake_t0 if prev is not None else st.t, st.t,
+                           base["front_s"], self.ep["brake_at_m"], float(self.cfg["brake_ramp_s"]), base["wheel_slip"],
+                           self.group_of_axle, self._group_size, base["unit_lane_error"], base["unit_route_index"],
+                           st.yaw, self.routes.heading, out["group_slip"], out["brake_t0"], out["pedal"],
+                           out["lateral_deviation"], out["yaw_departure"])
+        curvature_ahead_rows(rows, self.routes.s, self.routes.curvature, proj.s, CURVATURE_AHEAD_M, proj.index,
+                             out["curvature_ahead"])
+        return out
+
+    def apply_action_compiled(self, a):
+        st, p, c, f, d = self.state, self.params, self.cfg, self.frame, self.driver
+        N, A = self.N, self.A
+        steer, drive, brake = np.empty((N, A)), np.empty(N), np.empty((N, A, 2))
+        speed_control(st.vel, self.ep["speed"], float(d.gains.speed_gain_per_s), float(d.gains.shift_speed),
+                      d.mass, d.drive_R, d.static_fz, p.axle_field("r"), p.axle_field("tbmax"), G, drive, brake)
+        _brake_inputs(a, f.driver_steer, f.brake_t0, f.pedal, math.radians(c["steer_correction_max_deg"]),
+                      self._steer_axle_mask, self.group_of_axle, st.tyre[..., dyn.T_SLIP], self.abs_axle, self.abs_m,
+                      float(c["abs_gain"]), float(c["abs_slip_target"]), p.axle_field("tbmax"), steer, drive, brake)
+        return dyn.Inputs(steer, drive, brake)
+
+    def evaluate_compiled(self, prev, frame, info):
+        N = self.N
+        reward, fail, success = np.empty(N), np.empty(N, np.int64), np.empty(N, bool)
+        dep_deg, stop = np.empty((N, self.U)), np.empty(N)
+        _evaluate(frame.lateral_deviation, frame.articulation, frame.yaw_departure, frame.group_slip, frame.rollover,
+                  frame.speed, frame.lateral_speed, frame.lane_error, frame.front_s, prev.brake_t0, prev.speed,
+                  info["articulation_deg"], self.ep["brake_at_m"], self._eval_cfg, self.max_dev, reward, fail,
+                  success, dep_deg, stop)
+        info["failure"] = FAILURE_NAMES[fail]
+        info["brake_level"] = prev.pedal.copy()
+        info["yaw_departure_deg"] = dep_deg
+        info["lateral_deviation_m"] = frame.lateral_deviation.copy()
+        info["max_lateral_deviation_m"] = self.max_dev.copy()
+        info["stop_distance_m"] = stop
+        return reward, (fail > 0) | success, success
+
+
+@njit(cache=True, error_model="numpy")
+def _frame_fields_rows(rows, reset, has_prev, prev_t0, t, front_s, brake_at, ramp, wheel_slip, group_of_axle,
+                       group_size, unit_lat, unit_idx, yaw, route_heading, group_slip, t0_out, pedal, lat_dev, yaw_dep):
+    """``BrakeBendTask.frame_fields`` of environments ``rows`` (curvature ahead: ``curvature_ahead_rows``)."""
+    G = group_size.shape[0]
+    A = group_of_axle.shape[0]
+    U = yaw.shape[1]
+    for r in range(rows.shape[0]):
+        n = rows[r]
+        for g in range(G):
+            acc = 0.0
+            first = True
+            for a in range(A):
+                if group_of_axle[a] == g:
+                    m = (wheel_slip[n, 2 * a] + wheel_slip[n, 2 * a + 1]) / 2.0
+                    acc = m if first else acc + m
+                    first = False
+            group_slip[n, g] = acc / group_size[g]
+        t0 = np.nan if (not has_prev or reset[n]) else prev_t0[n]
+        if np.isnan(t0) and front_s[n] >= brake_at[n]:
+            t0 = t[n]
+        t0_out[n] = t0
+        pedal[n] = 0.0 if np.isnan(t0) else npclip((t[n] - t0) / ramp, 0.0, 1.0)
+        dev = 0.0
+        for m in range(unit_lat.shape[1]):
+            dev = abs(unit_lat[n, m]) if m == 0 else npmax(dev, abs(unit_lat[n, m]))
+        lat_dev[n] = dev
+        for i in range(U):
+            yaw_dep[n, i] = wrap_angle_fast(yaw[n, i] - route_heading[n, unit_idx[n, 2 * i]])
+
+
+@njit(cache=True, error_model="numpy")
+def _brake_inputs(act, driver_steer, brake_t0, pedal, steer_gain, steer_axle, group_of_axle, slip, abs_axle, abs_m,
+                  abs_gain, abs_target, tbmax, steer, drive, brake):
+    """``BrakeBendTask.apply_action`` after the driver's speed control (``drive`` and ``brake`` hold its
+    torques and are overwritten where the driver brakes); the vehicle's ABS multipliers ``abs_m`` in place."""
+    N, A = steer.shape
+    for n in range(N):
+        braking = not np.isnan(brake_t0[n])
+        sd = driver_steer[n] + act[n, 0] * steer_gain
+        for a in range(A):
+            steer[n, a] = sd if steer_axle[a] else 0.0
+            mod = npclip(1.0 + act[n, 1 + group_of_axle[a]], 0.0, 1.0)
+            if abs_axle[n, a] and braking:
+                s = npmin(slip[n, a, 0], slip[n, a, 1])
+                abs_m[n, a] = npclip(abs_m[n, a] + abs_gain * (s - abs_target), 0.0, 1.0)
+            else:
+                abs_m[n, a] = 1.0
+            if braking:
+                dmd = pedal[n] * tbmax[n, a] * abs_m[n, a] * mod
+                brake[n, a, 0] = dmd
+                brake[n, a, 1] = dmd
+        if braking:
+            drive[n] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _evaluate(lat_dev, art, yaw_dep, group_slip, rollover, speed, lat_speed, lane_error, front_s, prev_t0, prev_speed,
+              art_deg, brake_at, cfg, max_dev, reward, fail, success, dep_deg, stop):
+    """``BrakeBendTask.classify`` and ``evaluate``: failure code, success, reward, the yaw departure in degrees and
+    the stop distance; the episode's largest lateral deviation ``max_dev`` in place."""
+    half, success_kmh, soft, r_speed, r_lane, r_time, r_art, r_success, r_fail, max_lat, jk_rad, locked_slip = (
+        cfg[0], cfg[1], cfg[2], cfg[3], cfg[4], cfg[5], cfg[6], cfg[7], cfg[8], cfg[9], cfg[10], cfg[11])
+    N, C = art.shape
+    U = yaw_dep.shape[1]
+    for n in range(N):
+        max_dev[n] = npmax(max_dev[n], lat_dev[n])
+        off_road = lat_dev[n] > max_lat
+        f = 0
+        if C:
+            j = 0
+            amax = abs(art[n, 0])
+            for k in range(1, C):
+                if abs(art[n, k]) > amax:
+                    amax = abs(art[n, k])
+                    j = k
+            over = amax > jk_rad
+            front_g = 1 if j == 0 else j + 1
+            front_slides = group_slip[n, front_g] < locked_slip
+            rear_slides = group_slip[n, j + 2] < locked_slip
+            front_turns = abs(yaw_dep[n, j]) >= abs(yaw_dep[n, j + 1])
+            front_leads = front_slides if front_slides != rear_slides else front_turns
+            if over:
+                f = JACKKNIFE if front_leads else TRAILER_SWING
+            exit_ = off_road and not over
+            steer_grips = j > 0 or not group_slip[n, 0] < locked_slip
+            if exit_:
+                f = PLOUGH_OUT
+                if front_slides and not rear_slides and front_turns and steer_grips:
+                    f = JACKKNIFE
+                if rear_slides and not front_slides and not front_turns:
+                    f = TRAILER_SWING
+        elif off_road:
+            f = PLOUGH_OUT
+        for i in range(U):
+            if rollover[n, i]:
+                f = ROLLOVER
+        fail[n] = f
+        braking = not np.isnan(prev_t0[n])
+        ok = braking and math.hypot(speed[n], lat_speed[n]) * 3.6 < success_kmh and f == 0
+        success[n] = ok
+        du = npmax(prev_speed[n] - speed[n], 0.0)
+        a = 0.0
+        for k in range(C):
+            a = abs(art_deg[n, k]) if k == 0 else npmax(a, abs(art_deg[n, k]))
+        q_lane = lane_error[n] / half
+        q_art = npmax(a - soft, 0.0) / soft
+        rw = r_speed * du - r_lane * (q_lane * q_lane)
+        rw = rw - (r_time if braking else 0.0)
+        rw = rw - r_art * (q_art * q_art)
+        rw = rw + (r_success if ok else 0.0)
+        reward[n] = rw + (r_fail if f > 0 else 0.0)
+        for i in range(U):
+            dep_deg[n, i] = yaw_dep[n, i] * DEG
+        stop[n] = front_s[n] - brake_at[n] if ok else -1.0
 
 
 class ArticBrakeBendEnv(ArticEnv):

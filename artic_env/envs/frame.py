@@ -88,6 +88,44 @@ class Frame:
                 values[k] = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
         return cls(**values)
 
+    @classmethod
+    def make_owned(cls, owned: dict, **values) -> "Frame":
+        """``make`` for a caller whose arrays in ``owned`` (plain arrays, dicts of them and projections) are its
+        own, new and referenced nowhere else: they are made read-only in place instead of through a view (the
+        compiled frame's outputs); ``values`` go through ``make``."""
+        for v in owned.values():
+            if type(v) is np.ndarray:
+                v.flags.writeable = False
+            elif type(v) is dict:
+                for vv in v.values():
+                    vv.flags.writeable = False
+            elif type(v) is Projection:
+                for a in (v.s, v.lateral, v.heading, v.curvature, v.index):
+                    a.flags.writeable = False
+        for k, v in values.items():
+            if type(v) is np.ndarray:
+                values[k] = _frozen(v)
+            elif type(v) is dict:
+                values[k] = {kk: _frozen(vv) for kk, vv in v.items()}
+            elif type(v) is Projection:
+                values[k] = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
+        return cls(**owned, **values)
+
+    def merge_rows(self, other: "Frame", idx: np.ndarray, state: State) -> "Frame":
+        """This frame with environments ``idx`` (indices) taken from ``other``, describing ``state``."""
+        def take(a, b):
+            if isinstance(a, np.ndarray):
+                out = a.copy()
+                out[idx] = b[idx]
+                return out
+            if isinstance(a, dict):
+                return {k: take(a[k], b[k]) for k in a}
+            if isinstance(a, Projection):
+                return Projection(*(take(getattr(a, f.name), getattr(b, f.name)) for f in fields(a)))
+            return b
+        return type(self).make_owned({f.name: take(getattr(self, f.name), getattr(other, f.name))
+                                      for f in fields(self) if f.name != "state"}, state=state)
+
     def merge(self, other: "Frame", rows: np.ndarray) -> "Frame":
         """This frame with environments ``rows`` (bool (N,)) taken from ``other`` (a partial reset); the state
         is ``other``'s (it holds every environment)."""
