@@ -194,27 +194,27 @@ class ArticVectorEnv(gym.vector.VectorEnv):
         if pending.size and mode == AutoresetMode.DISABLED:
             raise RuntimeError(f"{self.task.env_id}: environments {pending.tolist()} finished their episodes and "
                                f"autoreset_mode is DISABLED: reset them with reset(options={{'reset_mask': mask}})")
-        rng_states = None
+        snap = None
         if pending.size and mode == AutoresetMode.NEXT_STEP:
             # these environments are reset in this step and do not move; the batched core steps every
-            # environment, so they step from a fresh start (never from a finished state) and are reset
-            # again from the same generator state afterwards: the same episode as a plain reset
+            # environment, so they step from a fresh start (never from a finished state) and are put back to
+            # that start afterwards (their rows of the task's arrays, trail, state and frame): the episode of
+            # a plain reset, sampled once
             if a.size == self.num_envs * self.task.action_size:
                 a = a.reshape(self.num_envs, -1)
                 a[pending] = 0.0  # their actions are ignored (as in SyncVectorEnv), even if not finite
-            rng_states = [self.task.rngs[i].bit_generator.state for i in pending]
             self.task.reset_envs(pending)
+            snap = self.task.snapshot_rows(pending)
+            first_obs = self.task.observe()[pending]
         obs, r, term, trunc, info = self.task.step(a)
         obs = np.clip(obs, -OBS_LIMIT, OBS_LIMIT).astype(np.float32)
         r = np.asarray(r, dtype=np.float64)
-        if rng_states is not None:
+        if snap is not None:
             stepped = np.ones(self.num_envs, bool)
             stepped[pending] = False
             infos = self._masked_info(info, stepped)
-            for i, st in zip(pending, rng_states):
-                self.task.rngs[i].bit_generator.state = st
-            self.task.reset_envs(pending)
-            obs[pending] = np.clip(self.task.observe()[pending], -OBS_LIMIT, OBS_LIMIT)
+            self.task.restore_rows(snap)
+            obs[pending] = np.clip(first_obs, -OBS_LIMIT, OBS_LIMIT)
             r[pending] = 0.0
             term[pending] = False
             trunc[pending] = False
