@@ -62,7 +62,7 @@ class ArticSB3VecEnv(VecEnv):
         obs, r, term, trunc, info = self.task.step(self._actions)
         obs = np.clip(obs, -OBS_LIMIT, OBS_LIMIT).astype(np.float32)
         done = term | trunc
-        infos = [{k: _row(v, i) for k, v in info.items()} for i in range(self.num_envs)]
+        infos = _per_env_infos(info, self.num_envs)
         if done.any():
             idx = np.nonzero(done)[0]
             for i in idx:
@@ -92,6 +92,21 @@ class ArticSB3VecEnv(VecEnv):
         if not hasattr(self, "_renderer"):
             self._renderer = Renderer(self.task)
         return [self._renderer.draw(0)]
+
+
+def _per_env_infos(info: dict, n: int) -> list[dict]:
+    """One info dict per environment from the task's batched info: what ``{k: _row(v, i)}`` gives (Python
+    scalars and strings, a row array of its own per environment), built column by column."""
+    keys, cols = [], []
+    for k, v in info.items():
+        keys.append(k)
+        if isinstance(v, np.ndarray) and v.ndim == 1 and len(v) == n:
+            cols.append(v.tolist())
+        elif isinstance(v, np.ndarray) and v.ndim > 1 and len(v) == n:
+            cols.append(list(v.copy()))  # each row a view of this step's own copy
+        else:
+            cols.append([_row(v, i) for i in range(n)])
+    return [dict(zip(keys, vals)) for vals in zip(*cols)] if keys else [{} for _ in range(n)]
 
 
 def make_vec_env(env_id: str, n_envs: int, seed: int | None = None, **env_kwargs) -> ArticSB3VecEnv:
