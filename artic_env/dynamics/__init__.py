@@ -78,6 +78,13 @@ class State:
         for f in fields(self):
             getattr(self, f.name)[i] = getattr(other, f.name)[j]
 
+    def assign_rows(self, idx, other: "State") -> None:
+        """Environments ``idx`` (indices) set to ``other``'s rows 0, 1, ... (one per index)."""
+        if type(other) is not type(self):
+            raise TypeError(f"assign: a {type(other).__name__} into a {type(self).__name__} (different models)")
+        for f in fields(self):
+            getattr(self, f.name)[idx] = getattr(other, f.name)
+
 
 @dataclass
 class SpatialState(State):
@@ -228,6 +235,19 @@ def resolve_threads(threads=None, where: str = "threads") -> int:
     return n
 
 
+def _parallel_args(threads: int, n_envs: int) -> tuple:
+    """() for the one-thread kernel, else (chunks,) for the parallel one, numba's thread count set (at most its
+    NUMBA_NUM_THREADS, the machine's cores unless set otherwise)."""
+    if threads <= 1 or n_envs < 2:
+        return ()
+    import numba
+    t = min(int(threads), numba.config.NUMBA_NUM_THREADS)
+    if t <= 1:
+        return ()
+    numba.set_num_threads(t)
+    return (min(n_envs, 4 * t),)  # a few blocks per thread evens out the work
+
+
 def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
          substeps: int = DEFAULT_SUBSTEPS, threads: int = 1) -> State:
     """Advance all environments by ``dt`` (pure: the input state is not modified). ``threads`` > 1 runs the
@@ -236,28 +256,30 @@ def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
     Raises :class:`NonFiniteStateError` naming the first environment whose state is not finite."""
     check_inputs(inputs, params)
     s = state.copy()
+    par = _parallel_args(threads, state.n_envs)
     if params.model == "spatial":
         if not isinstance(s, SpatialState):
             raise TypeError("the spatial model steps a SpatialState: make it with initial_state(params)")
-        spatial.step_kernel(s.xyz, s.euler, s.w6, s.omega, s.steer, s.fz, s.tyre, s.hitch3, s.drift, s.acc, s.contact,
+        (spatial.step_kernel_parallel if par else spatial.step_kernel)(s.xyz, s.euler, s.w6, s.omega, s.steer, s.fz, s.tyre, s.hitch3, s.drift, s.acc, s.contact,
                             s.t,
                             np.ascontiguousarray(inputs.steer, dtype=float),
                             np.ascontiguousarray(inputs.drive, dtype=float),
                             np.ascontiguousarray(inputs.brake, dtype=float),
                             params.unit, params.axle, params.coup, params.mu, params.misc, params.sunit,
                             params.siinv, params.swheel, params.axle_unit, params.tyre_model, float(dt),
-                            int(substeps))
+                            int(substeps), *par)
         spatial.planar_outputs(s.xyz, s.euler, s.w6, s.hitch3, s.pos, s.yaw, s.roll, s.vel, s.hitch)
         _update_lift(s, params.axle_unit, float(dt))
         check_finite(s, state)
         return s
     if isinstance(s, SpatialState):
         raise TypeError("a SpatialState needs parameters built with model='spatial'")
-    yawroll.step_kernel(s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.contact, s.t,
-                        np.ascontiguousarray(inputs.steer, dtype=float), np.ascontiguousarray(inputs.drive, dtype=float),
-                        np.ascontiguousarray(inputs.brake, dtype=float),
-                        params.unit, params.axle, params.coup, params.mu, params.misc, params.uminv, params.usup,
-                        params.axle_unit, params.front_coupling_vert, params.tyre_model, float(dt), int(substeps))
+    (yawroll.step_kernel_parallel if par else yawroll.step_kernel)(
+        s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.contact, s.t,
+        np.ascontiguousarray(inputs.steer, dtype=float), np.ascontiguousarray(inputs.drive, dtype=float),
+        np.ascontiguousarray(inputs.brake, dtype=float),
+        params.unit, params.axle, params.coup, params.mu, params.misc, params.uminv, params.usup,
+        params.axle_unit, params.front_coupling_vert, params.tyre_model, float(dt), int(substeps), *par)
     check_finite(s, state)
     return s
 

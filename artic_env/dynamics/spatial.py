@@ -83,7 +83,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .common import (T_FX, T_FY, brake_torque, clip_drive, contact_moment, cross as _cross, in_contact, drive_torque, mtv as _mtv,
                      mv as _mv, road_gravity, solve_inplace, steer_step, store_tyre, wheel_spin_rate,
@@ -409,7 +409,25 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, c
     xyz (N, U, 3) CG positions; euler (N, U, 3) roll, pitch, yaw; w6 (N, U, 6) body-frame (u, v, w, p, q, r);
     hitch3 (N, C, 3) joint force on the trailing unit (world frame); drift (N,) largest joint gap removed;
     accout (N, U, 2) CG acceleration in each unit's heading frame (last substep)."""
+    _step_rows(0, xyz.shape[0], xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, contact, t, steer_cmd,
+               drive, brake, unit, axle, coup, mu, misc, sunit, siinv, swheel, axle_unit, model, dt, nsub)
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def step_kernel_parallel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, contact, t, steer_cmd, drive,
+                         brake, unit, axle, coup, mu, misc, sunit, siinv, swheel, axle_unit, model, dt, nsub, chunks):
+    """``step_kernel`` on numba's threads, the environments in ``chunks`` contiguous blocks (see yawroll)."""
     N = xyz.shape[0]
+    for c in prange(chunks):
+        _step_rows(c * N // chunks, (c + 1) * N // chunks, xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift,
+                   accout, contact, t, steer_cmd, drive, brake, unit, axle, coup, mu, misc, sunit, siinv, swheel,
+                   axle_unit, model, dt, nsub)
+
+
+@njit(cache=True, error_model="numpy")
+def _step_rows(lo, hi, xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, contact, t, steer_cmd, drive,
+               brake, unit, axle, coup, mu, misc, sunit, siinv, swheel, axle_unit, model, dt, nsub):
+    """Advance environments lo .. hi-1 (``step_kernel``)."""
     U = unit.shape[1]
     A = axle.shape[1]
     C = coup.shape[1]
@@ -424,7 +442,7 @@ def step_kernel(xyz, euler, w6, omega, steer, fz, tyre, hitch3, drift, accout, c
     fzc = np.zeros((A, 2))
     f, a0, acc, e, S, b, lam = _workspace(U, C)
     mc = np.zeros(max(C, 1))
-    for n in range(N):
+    for n in range(lo, hi):
         un = unit[n]
         ax = axle[n]
         cp = coup[n]

@@ -62,7 +62,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .common import (NT, T_ALPHA, T_FX, T_FY, T_FZ, T_FZQS, T_SLIP, brake_torque, clip_drive,  # noqa: F401
                      contact_moment, drive_torque, in_contact, first_non_finite, gravity, solve_inplace, steer_step, store_tyre,
@@ -334,7 +334,28 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, cont
                 steer_cmd, drive, brake,
                 unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub):
     """Advance every environment by ``dt`` in ``nsub`` substeps, in place."""
+    _step_rows(0, pos.shape[0], pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, contact, t, steer_cmd, drive,
+               brake, unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub)
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def step_kernel_parallel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, contact, t,
+                         steer_cmd, drive, brake,
+                         unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub, chunks):
+    """``step_kernel`` on numba's threads: the environments in ``chunks`` contiguous blocks, one block per task
+    (each with its own scratch arrays); every environment's numbers are those of ``step_kernel``."""
     N = pos.shape[0]
+    for c in prange(chunks):
+        _step_rows(c * N // chunks, (c + 1) * N // chunks, pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout,
+                   contact, t, steer_cmd, drive, brake, unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model,
+                   dt, nsub)
+
+
+@njit(cache=True, error_model="numpy")
+def _step_rows(lo, hi, pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, contact, t,
+               steer_cmd, drive, brake,
+               unit, axle, coup, mu, misc, uminv, usup, axle_unit, fcv, model, dt, nsub):
+    """Advance environments lo .. hi-1 by ``dt`` in ``nsub`` substeps, in place."""
     U = unit.shape[1]
     A = axle.shape[1]
     C = coup.shape[1]
@@ -363,7 +384,7 @@ def step_kernel(pos, yaw, roll, vel, omega, steer, fz, tyre, hitch, accout, cont
     sG = np.zeros(max(C, 1))
     emode = np.zeros((max(C, 1), 2, 3, 4))
     mc = np.zeros(max(C, 1))
-    for n in range(N):
+    for n in range(lo, hi):
         un = unit[n]
         ax = axle[n]
         cp = coup[n]
