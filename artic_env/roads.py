@@ -128,6 +128,9 @@ class Route:
         self.ds = ds
         self.lead_m = float(lead_m)
         n_lead = int(math.ceil(lead_m / ds)) if lead_m > 0 else 0
+        if all(kind in ("straight", "arc") for kind, _ in self.segments) and not _NUMPY_ROUTES:
+            self._build_compiled(start, heading, ds, tail_m, n_lead)
+            return
         back = _lead_offsets(n_lead, float(ds))
         xs = [start[0] + back * math.cos(heading)]
         ys = [start[1] + back * math.sin(heading)]
@@ -151,6 +154,35 @@ class Route:
         self.s = np.concatenate([[0.0], np.cumsum(d)]) - n_lead * ds
         self.length = float(self.s[-1] - tail_m)  # from the start, without the tail
         self.end_xy = np.array([x0, y0])
+
+    def _build_compiled(self, start, heading, ds, tail_m, n_lead) -> None:
+        """``__init__``'s polyline for straights and arcs, sampled by ``_polyline_kernel`` with the same
+        operations as the numpy construction (np.linspace, the segment transforms, np.hypot, np.cumsum): the
+        same samples, bit for bit (``tests/test_compiled.py`` compares the two)."""
+        segs = self.segments + [("straight", {"length_m": tail_m})]
+        kinds = np.empty(len(segs), np.int64)
+        a1, a2, ns = np.empty(len(segs)), np.empty(len(segs)), np.empty(len(segs), np.int64)
+        for k, (kind, spec) in enumerate(segs):
+            if kind == "straight":
+                L = float(spec["length_m"])
+                kinds[k], a1[k], a2[k], ns[k] = 0, L, 0.0, max(int(math.ceil(L / ds)), 1)
+            else:
+                R = float(spec["radius_m"])
+                ang = math.radians(float(spec["angle_deg"]))
+                kinds[k], a1[k], a2[k], ns[k] = 1, R, ang, max(int(math.ceil(abs(ang) * R / ds)), 1)
+        n = n_lead + 1 + int(ns.sum())
+        xy, hd, kappa, s, d = np.empty((n, 2)), np.empty(n), np.empty(n), np.empty(n), np.empty(n - 1)
+        end = _polyline_kernel(kinds, a1, a2, ns, float(start[0]), float(start[1]), float(heading), float(ds), n_lead,
+                               xy, hd, kappa, d, s)
+        self.xy, self.heading, self.curvature, self.s = xy, hd, kappa, s
+        self.segment_start_s = []
+        s_acc, b = 0.0, n_lead  # segment k's samples: its start point b and the ns[k] after it
+        for m in ns:
+            self.segment_start_s.append(s_acc)
+            s_acc += float(d[b:b + m].sum())  # (numpy's sum of the segment's chord lengths, as __init__ takes it)
+            b += int(m)
+        self.length = float(s[-1] - tail_m)
+        self.end_xy = np.array([end[0], end[1]])
 
     # -- queries ------------------------------------------------------------------------
     def project(self, pts: np.ndarray, hint: np.ndarray | None = None, window: int = 200) -> Projection:
@@ -188,10 +220,140 @@ class Route:
 
     def at(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position (.., 2), heading and curvature at distance ``s`` along the route."""
+        if isinstance(s, float):  # one distance (an episode's start): np.interp's arithmetic, compiled
+            x, y, h, k = _at_scalar(self.s, self.xy, self.heading, self.curvature, s)
+            return np.array([x, y]), np.float64(h), np.float64(k)
         s = np.clip(np.asarray(s, dtype=float), self.s[0], self.s[-1])
         x = np.interp(s, self.s, self.xy[:, 0])
         y = np.interp(s, self.s, self.xy[:, 1])
         return np.stack([x, y], axis=-1), np.interp(s, self.s, self.heading), np.interp(s, self.s, self.curvature)
+
+
+_NUMPY_ROUTES = False  # True: every Route sampled by the numpy construction (the reference, for tests)
+
+
+@njit(cache=True, error_model="numpy")
+def interp_scalar(x, xp, fp):
+    """``np.interp(x, xp, fp)`` for one x and increasing xp, with numpy's arithmetic (the segment's slope times
+    the distance from its start, plus its start value; its end values at and beyond the ends)."""
+    n = xp.shape[0]
+    if x != x:
+        return x
+    if x >= xp[n - 1]:
+        return fp[n - 1]
+    if x < xp[0]:
+        return fp[0]
+    lo, hi = 0, n - 1  # xp[lo] <= x < xp[hi]
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if xp[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    j = lo
+    if xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    r = slope * (x - xp[j]) + fp[j]
+    if r != r:
+        r = slope * (x - xp[j + 1]) + fp[j + 1]
+        if r != r and fp[j] == fp[j + 1]:
+            r = fp[j]
+    return r
+
+
+@njit(cache=True, error_model="numpy")
+def _at_scalar(s, xy, hd, kappa, q):
+    """``Route.at`` of one distance: clipped to the route, then ``np.interp`` of x, y, heading and curvature."""
+    q = min(max(q, s[0]), s[s.shape[0] - 1]) if q == q else q
+    return (interp_scalar(q, s, np.ascontiguousarray(xy[:, 0])), interp_scalar(q, s, np.ascontiguousarray(xy[:, 1])),
+            interp_scalar(q, s, hd), interp_scalar(q, s, kappa))
+
+
+@njit(cache=True, inline="always")
+def _linspace_at(a, b, num, j):
+    """Entry j of ``np.linspace(a, b, num)`` (num >= 2), computed as numpy computes it."""
+    div = num - 1
+    if j == div:
+        return b
+    delta = b - a
+    step = delta / div
+    if step == 0:
+        return (j / div) * delta + a
+    return j * step + a
+
+
+@njit(cache=True, error_model="numpy")
+def _polyline_kernel(kinds, a1, a2, ns, x_start, y_start, heading, ds, n_lead, xy, hd, kappa, d, s):
+    """Route samples of straights (kind 0, length a1) and arcs (kind 1, radius a1, angle a2 rad), ``ns[k]`` samples
+    after each segment's start, behind a lead-in of ``n_lead`` samples: positions, headings, curvatures, chord
+    lengths ``d`` and distances ``s``, as ``Route.__init__`` computes them. Returns the end point (x, y)."""
+    c = math.cos(heading)
+    sn = math.sin(heading)
+    for j in range(n_lead + 1):  # the lead-in: _lead_offsets
+        back = 0.0 if n_lead == 0 else _linspace_at(-n_lead * ds, 0.0, n_lead + 1, j)
+        xy[j, 0] = x_start + back * c
+        xy[j, 1] = y_start + back * sn
+        hd[j] = heading
+        kappa[j] = 0.0
+    x0, y0, h0 = x_start, y_start, heading
+    p = n_lead + 1
+    for k in range(kinds.shape[0]):
+        n = ns[k]
+        c = math.cos(h0)
+        sn = math.sin(h0)
+        if kinds[k] == 0:
+            L = a1[k]
+            gx = gy = lh = 0.0
+            for j in range(1, n + 1):
+                lx = _linspace_at(0.0, L, n + 1, j)
+                gx = x0 + c * lx - sn * 0.0
+                gy = y0 + sn * lx + c * 0.0
+                lh = 0.0
+                xy[p, 0] = gx
+                xy[p, 1] = gy
+                hd[p] = h0 + lh
+                kappa[p] = 0.0
+                p += 1
+        else:
+            R = a1[k]
+            ang = a2[k]
+            sg = 1.0 if ang >= 0 else -1.0
+            gx = gy = lh = 0.0
+            for j in range(1, n + 1):
+                th = _linspace_at(0.0, ang, n + 1, j)
+                lx = R * math.sin(abs(th))
+                ly = sg * R * (1.0 - math.cos(th))
+                gx = x0 + c * lx - sn * ly
+                gy = y0 + sn * lx + c * ly
+                lh = th
+                xy[p, 0] = gx
+                xy[p, 1] = gy
+                hd[p] = h0 + lh
+                kappa[p] = sg / R
+                p += 1
+        x0, y0, h0 = gx, gy, h0 + lh
+    acc = 0.0
+    s[0] = 0.0 - n_lead * ds
+    for j in range(xy.shape[0] - 1):
+        d[j] = math.hypot(xy[j + 1, 0] - xy[j, 0], xy[j + 1, 1] - xy[j, 1])
+        acc += d[j]
+        s[j + 1] = acc - n_lead * ds
+    return x0, y0
+
+
+@njit(cache=True, error_model="numpy")
+def _pad_row(xy, s, hd, kappa, i, k, ds, c, sn):
+    """Row i of a RouteBatch beyond its route's k samples: the tail straight continued, sample j (k, k + 1, ...)
+    ``(j - k + 1) * ds`` beyond the last (what ``np.arange(1, K - k + 1) * ds`` gives)."""
+    x, y, s0, h = xy[i, k - 1, 0], xy[i, k - 1, 1], s[i, k - 1], hd[i, k - 1]
+    for j in range(k, s.shape[1]):
+        e = (j - k + 1) * ds
+        xy[i, j, 0] = x + e * c
+        xy[i, j, 1] = y + e * sn
+        s[i, j] = s0 + e
+        hd[i, j] = h
+        kappa[i, j] = 0.0
 
 
 def route_from_spec(spec: Any, name: str = "") -> Route:
@@ -380,12 +542,8 @@ class RouteBatch:
         self.heading[i, :k] = route.heading
         self.curvature[i, :k] = route.curvature
         if k < self.K:  # pad by continuing the tail straight, keeping samples distinct
-            extra = np.arange(1, self.K - k + 1) * route.ds
             h = route.heading[-1]
-            self.xy[i, k:] = route.xy[-1] + extra[:, None] * np.array([math.cos(h), math.sin(h)])
-            self.s[i, k:] = route.s[-1] + extra
-            self.heading[i, k:] = h
-            self.curvature[i, k:] = 0.0
+            _pad_row(self.xy, self.s, self.heading, self.curvature, i, k, float(route.ds), math.cos(h), math.sin(h))
         self.length[i] = route.length
         self.routes[i] = route
 

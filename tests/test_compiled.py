@@ -121,3 +121,44 @@ def test_compiled_vector_env_equals_numpy_reference(mode):
 def test_compiled_argument_is_checked():
     with pytest.raises(ValueError, match="compiled must be true or false"):
         BrakeBendTask(2, compiled="yes")
+
+
+ROUTES = [
+    ([{"straight": {"length_m": 40.0}}, {"arc": {"radius_m": 200.0, "angle_deg": 90.0}}], dict(ds=0.5, tail_m=100.0, lead_m=80.0)),
+    ([{"straight": {"length_m": 33.3}}, {"arc": {"radius_m": 12.5, "angle_deg": -450.0}}, {"straight": {"length_m": 7}}],
+     dict(ds=0.25, tail_m=60.0, lead_m=0.0, start=(3, -2.5), heading=1.1)),
+    ([{"arc": {"radius_m": 150.7, "angle_deg": 0.0}}, {"arc": {"radius_m": 31.0, "angle_deg": 12.3}},
+      {"arc": {"radius_m": 31.0, "angle_deg": -12.3}}], dict(ds=0.5, tail_m=10.0, lead_m=20.2, heading=-3.0)),
+    ([{"straight": {"length_m": 500.0}}], dict(ds=0.5, tail_m=100.0, lead_m=80.0)),
+]
+
+
+@pytest.mark.parametrize("segments,kw", ROUTES)
+def test_compiled_route_sampling_equals_numpy_construction(segments, kw, monkeypatch):
+    from artic_env import roads
+    fast = roads.Route(segments, **kw)
+    monkeypatch.setattr(roads, "_NUMPY_ROUTES", True)
+    ref = roads.Route(segments, **kw)
+    for name in ("xy", "heading", "curvature", "s", "end_xy", "length", "segment_start_s", "segments", "lead_m"):
+        assert_identical(getattr(ref, name), getattr(fast, name), name)
+
+
+def test_compiled_route_lookups_equal_numpy():
+    """``Route.at`` of one distance (np.interp's arithmetic, compiled) and ``RouteBatch.set``'s padding."""
+    from artic_env import roads
+    rng = np.random.default_rng(0)
+    for _ in range(300):  # np.interp at random points, at the samples and beyond the ends
+        m = int(rng.integers(2, 40))
+        xp = np.cumsum(rng.uniform(0.01, 2.0, m)) - rng.uniform(0.0, 20.0)
+        fp = rng.standard_normal(m) * 10.0 ** rng.uniform(-3, 3)
+        for x in [*rng.uniform(xp[0] - 1.0, xp[-1] + 1.0, 10), *xp, 0.0]:
+            assert_identical(np.float64(np.interp(x, xp, fp)), np.float64(roads.interp_scalar(float(x), xp, fp)), "interp")
+    route = roads.Route(*ROUTES[1][:1], **ROUTES[1][1])
+    for s in (0.0, 13.37, -5.0, 1e9, -1e9):
+        assert_identical(route.at(np.asarray(s)), route.at(float(s)), f"at({s})")
+    batch = roads.RouteBatch([route, roads.Route(*ROUTES[0][:1], **ROUTES[0][1])], capacity=4000)
+    k = route.xy.shape[0]
+    extra = np.arange(1, batch.K - k + 1) * route.ds
+    h = route.heading[-1]
+    assert_identical(batch.xy[0, k:], route.xy[-1] + extra[:, None] * np.array([np.cos(h), np.sin(h)]), "padding xy")
+    assert_identical(batch.s[0, k:], route.s[-1] + extra, "padding s")

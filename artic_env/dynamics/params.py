@@ -270,6 +270,16 @@ class Params:
         kw["vehicles"] = list(self.vehicles)
         return Params(**kw)
 
+    def take(self, idx) -> "Params":
+        """Environments ``idx`` (indices) as parameters of their own (copies of their rows)."""
+        idx = np.asarray(idx, dtype=np.int64)
+        kw = {f.name: getattr(self, f.name) for f in dc_fields(self)}
+        for name in ("unit", "axle", "coup", "mu", "misc", "uminv", "usup", "sunit", "siinv", "swheel"):
+            if kw[name] is not None:
+                kw[name] = kw[name][idx]
+        kw["vehicles"] = [self.vehicles[i] for i in idx] if self.vehicles else []
+        return Params(**kw)
+
     def assign(self, i: int, other: "Params", j: int = 0) -> None:
         """Copy environment row ``j`` of ``other`` (same topology) into row ``i`` of this batch."""
         if other.unit.shape[1:] != self.unit.shape[1:] or other.axle.shape[1:] != self.axle.shape[1:]:
@@ -295,6 +305,11 @@ class Params:
         if camber_rad is not None:
             p.misc[:, M_CAMBER] = camber_rad
         return p
+
+
+def check_mu(mu: np.ndarray) -> None:
+    """ValueError unless every friction value is finite and within 0.05..1.5."""
+    _check_mu(mu)
 
 
 def _check_mu(mu: np.ndarray) -> None:

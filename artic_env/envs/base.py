@@ -35,7 +35,7 @@ import yaml
 from .. import dynamics as dyn
 from ..control.driver import Driver, DriverGains
 from ..dynamics.common import wrap_angle
-from ..dynamics.params import Params, build_params
+from ..dynamics.params import M_CAMBER, M_GRADE, Params, build_params, check_mu
 from ..metrics import PathHistory, ltr, rollover_flags
 from ..roads import Projection, Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
@@ -345,15 +345,24 @@ class ArticTask:
         for i, s in enumerate(seeds):
             self.rngs[i] = np.random.default_rng(s)
 
-    def variant_params(self, load: float, mu: np.ndarray, grade: float = 0.0, camber: float = 0.0) -> Params:
-        """Single-environment parameters for a load fraction (cached per load) and friction."""
+    def build_variant(self, load: float) -> Params:
+        """Single-environment parameters of the vehicle at load fraction ``load`` (built once per load: see
+        ``variant_base``)."""
+        return build_params(self.vehicle.with_load(load), 1, model=self.model)
+
+    def variant_base(self, load: float) -> Params:
+        """``build_variant`` of the load fraction rounded to 0.001, cached."""
         key = round(float(load), 3)
         base = self._variants.get(key)
         if base is None:
-            base = build_params(self.vehicle.with_load(key), 1, model=self.model)
-            self._variants[key] = base
-        p = base.with_mu(np.broadcast_to(mu, (1, self.A, 2)))
-        return p.with_road(grade, camber)
+            base = self._variants[key] = self.build_variant(key)
+        return base
+
+    def variant_params(self, load: float, mu: np.ndarray, grade: float = 0.0, camber: float = 0.0) -> Params:
+        """Single-environment parameters for a load fraction (cached per load), friction and road."""
+        p = self.variant_base(load).with_mu(np.broadcast_to(mu, (1, self.A, 2)))
+        p.misc[:, M_GRADE], p.misc[:, M_CAMBER] = grade, camber  # (with_road's writes, into with_mu's own copy)
+        return p
 
     def reset_envs(self, idx) -> None:
         """Start new episodes in the environments ``idx`` (each from its own generator)."""
@@ -364,6 +373,29 @@ class ArticTask:
         mask[idx] = True
         # the frames keep the state they describe: write the new episodes into a copy
         self.state = self.state.copy()
+        if self.compiled:
+            self._sample_episodes(idx)
+        else:
+            self._sample_episodes_numpy(idx)
+        self.on_reset(idx)
+        self.driver.mass = self.params.total_mass()
+        self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
+        geo = dyn.geometry(self.state, self.params)
+        self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
+        self.steps[idx] = 0
+        self.max_art[idx] = 0.0
+        self.max_off[idx] = 0.0
+        if self.frame is None or mask.all() or self.compiled:  # (the compiled frame computes only the rows reset)
+            self.frame = self.build_frame(mask, geo)
+        else:  # the other environments keep their frame (and the trail's search hints)
+            saved = {k: v.copy() for k, v in self.trail.hints.items()}
+            new = self.build_frame(mask, geo)
+            for k, v in saved.items():
+                self.trail.hints[k][~mask] = v[~mask]
+            self.frame = self.frame.merge(new, mask)
+
+    def _sample_episodes_numpy(self, idx) -> None:
+        """Each environment of ``idx``: its episode, route, parameters and start state (the reference)."""
         for i in idx:
             ep = self.sample_episode(self.rngs[i])
             for k, v in ep.items():
@@ -382,22 +414,35 @@ class ArticTask:
             start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
             si = dyn.initial_state(pi, speed=float(ep["speed"]), yaw=float(h0), x=start[0], y=start[1])
             self.state.assign(int(i), si)
-        self.on_reset(idx)
-        self.driver.mass = self.params.total_mass()
-        self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
-        geo = dyn.geometry(self.state, self.params)
-        self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
-        self.steps[idx] = 0
-        self.max_art[idx] = 0.0
-        self.max_off[idx] = 0.0
-        if self.frame is None or mask.all() or self.compiled:  # (the compiled frame computes only the rows reset)
-            self.frame = self.build_frame(mask, geo)
-        else:  # the other environments keep their frame (and the trail's search hints)
-            saved = {k: v.copy() for k, v in self.trail.hints.items()}
-            new = self.build_frame(mask, geo)
-            for k, v in saved.items():
-                self.trail.hints[k][~mask] = v[~mask]
-            self.frame = self.frame.merge(new, mask)
+
+    def _sample_episodes(self, idx) -> None:
+        """``_sample_episodes_numpy`` with the start states of all of ``idx`` from one ``initial_state`` call (the
+        same numbers: it computes every environment's row on its own)."""
+        starts = np.empty((len(idx), 4))
+        for j, i in enumerate(idx):
+            ep = self.sample_episode(self.rngs[i])
+            for k, v in ep.items():
+                if k not in self.ep:
+                    self.ep[k] = np.zeros((self.N,) + np.shape(v), dtype=np.asarray(v).dtype)
+                self.ep[k][i] = v
+            route = self.make_route(ep)
+            self.routes.set(int(i), route)
+            mu = np.full((self.A, 2), float(ep["mu"]))
+            if "mu_right" in ep:
+                mu[:, 1] = float(ep["mu_right"])
+            # variant_params' row written in place: the load's parameters, then friction and road
+            base = self.variant_base(ep.get("load", 1.0))
+            self.params.assign(int(i), base)
+            self.params.mu[i] = mu
+            check_mu(self.params.mu[i])
+            self.params.misc[i, M_GRADE], self.params.misc[i, M_CAMBER] = ep.get("grade", 0.0), ep.get("camber", 0.0)
+            xy0, h0, _ = route.at(0.0)
+            x_front = base.axle_field("x")[0, 0]
+            start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
+            starts[j] = float(ep["speed"]), float(h0), start[0], start[1]
+        si = dyn.initial_state(self.params.take(idx), speed=starts[:, 0], yaw=starts[:, 1], x=starts[:, 2],
+                               y=starts[:, 3])
+        self.state.assign_rows(idx, si)
 
     def snapshot_rows(self, idx) -> dict:
         """The per-environment state of environments ``idx`` (their rows of every array attribute with the

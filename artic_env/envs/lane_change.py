@@ -278,15 +278,10 @@ class LaneChangeTask(ArticTask):
             units.append(u)
         return dataclasses.replace(v, units=tuple(units)).with_load(load)
 
-    def variant_params(self, load, mu, grade=0.0, camber=0.0):
-        key = round(float(load), 3)
-        base = self._variants.get(key)
-        if base is None:
-            base = build_params(self._loaded_vehicle(key), 1, model=self.model)
-            self._variants[key] = base
-            self._srt_cache[key] = static_rollover_threshold(base, self.srt_units)
-        p = base.with_mu(np.broadcast_to(mu, (1, self.A, 2)))
-        return p.with_road(grade, camber)
+    def build_variant(self, load):
+        base = build_params(self._loaded_vehicle(load), 1, model=self.model)
+        self._srt_cache[load] = static_rollover_threshold(base, self.srt_units)
+        return base
 
     def on_reset(self, idx):
         for i in idx:

@@ -241,9 +241,10 @@ class ArticVectorEnv(gym.vector.VectorEnv):
     def _vector_info(self, info: dict) -> dict:
         """Every environment's step info, batched: the task's arrays with an all-true mask per key."""
         out = {}
+        every = np.ones(self.num_envs, bool)
         for k, v in info.items():
             out[k] = v
-            out[f"_{k}"] = np.ones(self.num_envs, bool)
+            out[f"_{k}"] = every.copy()
         return out
 
     def _masked_info(self, info: dict, mask: np.ndarray) -> dict:
