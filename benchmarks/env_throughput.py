@@ -1,8 +1,8 @@
 """Env-steps per second of an environment, every figure measured in one run (random actions, a fixed table
 of them drawn before timing):
 
-- the compiled dynamics kernel alone (``dynamics.step`` of the env's vehicle and parameters at N envs,
-  the reference every other figure is compared with);
+- the compiled dynamics kernel alone (``dynamics.step`` at N envs on the states and inputs the env steps with
+  random actions: the reference every other figure is compared with);
 - the native vector env ``gymnasium.make_vec(ENV_ID, num_envs=N)`` at N = 64 and N = 1024 (``--num-envs``)
   in each of Gymnasium's autoreset modes (NEXT_STEP, SAME_STEP, DISABLED with ``reset(options=
   {"reset_mask": done})``);
@@ -15,7 +15,9 @@ of them drawn before timing):
 
     python benchmarks/env_throughput.py [--env ArticBrakeBend-v0] [--num-envs 1024] [--seconds 3] [--threads 2]
 
-``--threads T`` adds the opt-in multi-core path (``make_vec(..., threads=T)``) at the largest N.
+``--threads T`` adds the opt-in multi-core path (``make_vec(..., threads=T)``) at the largest N. Rates are per
+second of this process's CPU time (``--seconds`` of it per figure; on a shared machine the wall clock mostly
+measures the other processes) and per second of wall time.
 """
 from __future__ import annotations
 
@@ -37,7 +39,7 @@ def action_table(space, n: int = 64, seed: int = 0) -> np.ndarray:
     return np.random.default_rng(seed).uniform(-1.0, 1.0, (n,) + space.shape).astype(np.float32)
 
 
-def vec_rate(env, seconds: float, disabled: bool = False) -> float:
+def vec_rate(env, seconds: float, disabled: bool = False) -> tuple[float, float]:
     """Env-steps/s of a vector env stepping random actions (DISABLED: finished envs reset by mask)."""
     env.reset(seed=0)
     acts = action_table(env.action_space)
@@ -52,26 +54,40 @@ def vec_rate(env, seconds: float, disabled: bool = False) -> float:
 
     for k in range(5):  # warm up (first resets, caches)
         one(k)
-    steps, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        one(steps)
+    return _timed(one, n, seconds)
+
+
+def _timed(fn, n: int, seconds: float) -> tuple[float, float]:
+    """(env-steps per second of wall time, per second of this process's CPU time) of calling ``fn(k)`` for
+    ``seconds`` of CPU time, ``n`` env-steps a call."""
+    steps, t0, c0 = 0, time.perf_counter(), time.process_time()
+    while time.process_time() - c0 < seconds:
+        fn(steps)
         steps += 1
-    return n * steps / (time.perf_counter() - t0)
+    return n * steps / (time.perf_counter() - t0), n * steps / (time.process_time() - c0)
 
 
-def kernel_rate(env_id: str, n: int, seconds: float, **kw) -> float:
-    """The dynamics kernel alone: ``dynamics.step`` from the env's state after a reset, with its inputs."""
+def kernel_rate(env_id: str, n: int, seconds: float, **kw) -> tuple[float, float]:
+    """The dynamics kernel alone (``dynamics.step``) on the states and inputs the native vector env steps with
+    random actions (40 steps recorded after 20: cruising, braking, sliding, as in the env rows)."""
     venv = gym.make_vec(env_id, num_envs=n, **kw)
     venv.reset(seed=0)
     task = venv.unwrapped.task if hasattr(venv, "unwrapped") else venv.task
-    inputs = task.apply_action(np.zeros((n, task.action_size)))
-    state, p = task.state, task.params
-    dyn.step(state, inputs, p, task.dt, task.substeps)
-    steps, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        dyn.step(state, inputs, p, task.dt, task.substeps)
-        steps += 1
-    return n * steps / (time.perf_counter() - t0)
+    acts = action_table(venv.action_space)
+    real, calls = dyn.step, []
+
+    def spy(state, inputs, params, *args, **kwargs):
+        calls.append((state, inputs.copy(), args, kwargs))
+        return real(state, inputs, params, *args, **kwargs)
+    dyn.step = spy
+    try:
+        for k in range(60):
+            venv.step(acts[k % len(acts)])
+    finally:
+        dyn.step = real
+    calls = calls[20:]
+    return _timed(lambda k: real(calls[k % len(calls)][0], calls[k % len(calls)][1], task.params,
+                                 *calls[k % len(calls)][2], **calls[k % len(calls)][3]), n, seconds)
 
 
 def ppo_share(env_id: str, iterations: int) -> dict:
@@ -85,17 +101,18 @@ def ppo_share(env_id: str, iterations: int) -> dict:
     torch.set_num_threads(1)
     raw = make_vec_env(env_id, 64, seed=0)
     venv = VecNormalize(VecMonitor(raw, info_keywords=("is_success",)), norm_obs=True, norm_reward=True, gamma=0.99)
-    spent = {"adapter": 0.0, "wrapped": 0.0}
+    spent = {"adapter": 0.0, "wrapped": 0.0, "adapter_cpu": 0.0, "wrapped_cpu": 0.0}
 
     def timed(obj, key):
         inner = obj.step_wait
 
         def step_wait():
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             try:
                 return inner()
             finally:
                 spent[key] += time.perf_counter() - t
+                spent[key + "_cpu"] += time.process_time() - c
         obj.step_wait = step_wait
 
     timed(raw, "adapter")
@@ -104,11 +121,11 @@ def ppo_share(env_id: str, iterations: int) -> dict:
                 gae_lambda=0.95, clip_range=0.2, ent_coef=0.0, policy_kwargs={"net_arch": [128, 128]}, seed=0,
                 device="cpu", verbose=0)
     model.learn(64 * 128)  # warm up (first resets, torch)
-    spent["adapter"] = spent["wrapped"] = 0.0
-    t0 = time.perf_counter()
+    for k in spent:
+        spent[k] = 0.0
+    t0, c0 = time.perf_counter(), time.process_time()
     model.learn(64 * 128 * iterations, reset_num_timesteps=False)
-    total = time.perf_counter() - t0
-    return {"total": total, **spent}
+    return {"total": time.perf_counter() - t0, "total_cpu": time.process_time() - c0, **spent}
 
 
 def main() -> None:
@@ -126,33 +143,34 @@ def main() -> None:
     rows.append((f"dynamics kernel alone, N = {big}", kern))
     kern_small = kernel_rate(a.env, small, a.seconds)
     rows.append((f"dynamics kernel alone, N = {small}", kern_small))
-    native = {}
     for n in (small, big):
         for mode in MODES:
             env = gym.make_vec(a.env, num_envs=n, vector_kwargs={"autoreset_mode": mode})
-            native[n, mode] = vec_rate(env, a.seconds, disabled=mode == AutoresetMode.DISABLED)
-            rows.append((f"make_vec native, N = {n}, {mode.name}", native[n, mode]))
+            rows.append((f"make_vec native, N = {n}, {mode.name}",
+                         vec_rate(env, a.seconds, disabled=mode == AutoresetMode.DISABLED)))
     if a.threads:
         env = gym.make_vec(a.env, num_envs=big, threads=a.threads)
-        rows.append((f"make_vec native, N = {big}, NEXT_STEP, threads = {a.threads}",
-                     vec_rate(env, a.seconds)))
+        rows.append((f"make_vec native, N = {big}, NEXT_STEP, threads = {a.threads}", vec_rate(env, a.seconds)))
         rows.append((f"dynamics kernel alone, N = {big}, threads = {a.threads}",
                      kernel_rate(a.env, big, a.seconds, threads=a.threads)))
     sync = vec_rate(gym.make_vec(a.env, num_envs=a.sync_envs, vectorization_mode="sync"), a.seconds)
     rows.append((f"vectorization_mode=\"sync\", {a.sync_envs} envs, NEXT_STEP", sync))
-    load = os.getloadavg()[0]
-    print(f"{a.env}, one thread, 0.05 s steps, random actions; load average {load:.1f} on {os.cpu_count()} cores")
-    print("| env | env-steps/s | x kernel alone (same N) | x sync |")
-    print("|---|---|---|---|")
-    for name, r in rows:
-        n = big if f"N = {big}" in name else small
-        ref = kern if n == big else kern_small
-        print(f"| {name} | {r:,.0f} | {r / ref:.2f} | {r / sync:.1f} |")
+    load = os.getloadavg()
+    print(f"{a.env}, 0.05 s steps, random actions; load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} on "
+          f"{os.cpu_count()} cores. env-steps per second of CPU time (this process's; the measure that holds on a "
+          f"shared machine) and of wall time; ratios of the CPU-time rates")
+    print("| env | env-steps/s (CPU time) | env-steps/s (wall) | x kernel alone (same N) | x sync |")
+    print("|---|---|---|---|---|")
+    for name, (wall, cpu) in rows:
+        ref = kern if f"N = {big}" in name else kern_small
+        print(f"| {name} | {cpu:,.0f} | {wall:,.0f} | {cpu / ref[1]:.2f} | {cpu / sync[1]:.1f} |")
     if a.ppo_iterations:
         p = ppo_share(a.env, a.ppo_iterations)
-        print(f"\nPPO (64 envs, n_steps 128, batch 1024, 5 epochs, torch 1 thread), {a.ppo_iterations} cycles in "
-              f"{p['total']:.1f} s: the SB3 adapter's step_wait {100 * p['adapter'] / p['total']:.1f} % of the wall "
-              f"time, with VecMonitor and VecNormalize {100 * p['wrapped'] / p['total']:.1f} %")
+        print(f"\nPPO (64 envs, n_steps 128, batch 1024, 5 epochs, torch 1 thread), {a.ppo_iterations} rollout + train "
+              f"cycles: {p['total_cpu']:.1f} s CPU ({p['total']:.1f} s wall); the SB3 adapter's step_wait "
+              f"{100 * p['adapter_cpu'] / p['total_cpu']:.1f} % of the CPU time ({100 * p['adapter'] / p['total']:.1f} % "
+              f"of the wall time), with VecMonitor and VecNormalize {100 * p['wrapped_cpu'] / p['total_cpu']:.1f} % "
+              f"({100 * p['wrapped'] / p['total']:.1f} %)")
 
 
 if __name__ == "__main__":
