@@ -162,3 +162,28 @@ def test_compiled_route_lookups_equal_numpy():
     h = route.heading[-1]
     assert_identical(batch.xy[0, k:], route.xy[-1] + extra[:, None] * np.array([np.cos(h), np.sin(h)]), "padding xy")
     assert_identical(batch.s[0, k:], route.s[-1] + extra, "padding s")
+
+
+def test_threads_give_the_same_numbers_and_are_checked(monkeypatch):
+    """The opt-in multi-core kernel (``threads``) steps every environment as the one-thread kernel does."""
+    from artic_env import dynamics as dyn
+    one, two = BrakeBendTask(9, threads=1), BrakeBendTask(9, threads=2)
+    assert (one.threads, two.threads) == (1, 2)
+    for t in (one, two):
+        t.seed(list(range(9)))
+        t.reset_envs(np.arange(9))
+    rng = np.random.default_rng(2)
+    for k in range(40):
+        a = rng.uniform(-1, 1, (9, one.action_size))
+        for name, x, y in zip(("observation", "reward", "terminated", "truncated", "info"), one.step(a), two.step(a)):
+            assert_identical(x, y, f"step {k}: {name}")
+        assert_identical(one.state, two.state, f"step {k}: state")
+    monkeypatch.setenv("ARTIC_THREADS", "2")
+    assert BrakeBendTask(2).threads == 2 and dyn.resolve_threads() == 2
+    for bad in ("0", "two", "1.5"):
+        monkeypatch.setenv("ARTIC_THREADS", bad)
+        with pytest.raises(ValueError, match="ARTIC_THREADS environment variable must be a whole number"):
+            BrakeBendTask(2)
+    monkeypatch.delenv("ARTIC_THREADS")
+    with pytest.raises(ValueError, match="threads must be a whole number"):
+        BrakeBendTask(2, threads=0)
