@@ -236,6 +236,9 @@ class ArticTask:
     frame_unit_lane_errors: bool = False
     # the observation, block by block (sizes in the dimensions of ``dims``)
     observation_blocks: tuple[ObsBlock, ...] = ()
+    # the frame's ``curvature_ahead`` field: route curvature these distances (m) ahead of the driver's preview
+    # point, or of the front axle (True); the compiled frame computes it with the projection (None: no field)
+    frame_curvature_ahead: tuple[tuple[float, ...], bool] | None = None
 
     def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
                  compiled: bool = True, threads: int | None = None, **kwargs):
@@ -293,6 +296,8 @@ class ArticTask:
         self.frame: Frame | None = None  # built by the first reset
         self.last_info: dict = {}
         self._all_rows = np.arange(self.N)
+        ahead = self.frame_curvature_ahead
+        self._look_ahead = (np.zeros(0), False) if ahead is None else (np.asarray(ahead[0], float), bool(ahead[1]))
         self.setup()
         self.setup_compiled()
         self._layout = self._observation_layout()
@@ -633,16 +638,18 @@ class ArticTask:
                    art=keep("articulation", (N, C)), art_rate=keep("articulation_rate", (N, C)),
                    jack=keep("jackknife", N, bool), rollover=keep("rollover", (N, U), bool), ltr=keep("ltr", (N, U)))
         steer_heading, steer_arg = np.zeros(N), np.zeros(N)
+        look, look_front = self._look_ahead
+        curv = (prev.curvature_ahead.copy() if partial else np.empty((N, look.size))) if look.size else np.empty((N, 0))
         c_yaw, s_yaw = np.cos(st.yaw), np.sin(st.yaw)
         kernels.frame_core(
             rows, search, first_trail, grow, st.yaw, st.vel, st.tyre[..., dyn.T_FZQS], c_yaw, s_yaw, geo["cg"],
             geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading, rt.curvature, tr.buf,
             tr.count, float(tr.ds), trail_hint, float(g.preview_m), d.window_back, d.window_ahead,
             float(g.lateral_gain), float(g.soft_speed), float(g.heading_gain), ul, 6, 14,
-            float(self.cfg.get("jackknife_deg", np.inf)), out["p_s"], out["p_lat"], out["p_hd"], out["p_k"],
-            out["p_idx"], out["front_s"], out["heading_error"], out["unit_lat"], out["unit_idx"], out["off"],
+            float(self.cfg.get("jackknife_deg", np.inf)), look, look_front, out["p_s"], out["p_lat"], out["p_hd"],
+            out["p_k"], out["p_idx"], out["front_s"], out["heading_error"], out["unit_lat"], out["unit_idx"], out["off"],
             out["trail_hd"], out["art"], out["art_rate"], out["jack"], out["rollover"], out["ltr"], steer_heading,
-            steer_arg)
+            steer_arg, curv)
         driver_steer = steer_heading + np.arctan(steer_arg)
         if partial:
             driver_steer = np.where(reset, driver_steer, prev.driver_steer)
@@ -658,11 +665,14 @@ class ArticTask:
             offtracking=out["off"], trail_heading_error=out["trail_hd"], jackknife=out["jack"],
             rollover=out["rollover"], ltr=out["ltr"], driver_steer=driver_steer)
         base["state"] = st
+        if look.size:
+            base["curvature_ahead"] = curv
         if self.has_compiled("frame_fields_compiled"):
             own = self.frame_fields_compiled(base, prev, reset, rows, partial)
             fields = {}
         else:
             own = {}
+            base.pop("curvature_ahead", None)  # (frame_fields computes it, with numpy)
             fields = self.frame_fields(base, prev, reset)
             if partial:  # numpy frame fields of every row: the rows not reset keep the last frame's
                 fields = {k: np.where(reset.reshape((-1,) + (1,) * (np.ndim(v) - 1)), v, getattr(prev, k))

@@ -148,7 +148,7 @@ from ..dynamics.params import G
 from ..roads import Route
 from .base import FAILURE_NAMES, FAILURES, ArticTask
 from .frame import BRAKING_MOTION_BLOCKS, LANE_BLOCKS, Frame, ObsBlock
-from .kernels import DEG, curvature_ahead_rows, npclip, npmax, npmin, speed_control
+from .kernels import DEG, npclip, npmax, npmin, speed_control
 from .shells import ArticEnv, ArticVectorEnv
 
 CURVATURE_AHEAD_M = np.array([0.0, 10.0, 20.0, 40.0])  # observed curvature this far ahead of the preview point
@@ -187,6 +187,7 @@ class BrakeBendTask(ArticTask):
     failure_kinds = ("jackknife", "trailer_swing", "plough_out", "rollover")
     episode_metrics = ("max_lateral_deviation_m",)
     frame_unit_lane_errors = True  # lateral deviation / lane exits of every unit
+    frame_curvature_ahead = (tuple(CURVATURE_AHEAD_M), False)  # ahead of the preview point
     frame_cls = BrakeBendFrame
     observation_blocks = BRAKING_MOTION_BLOCKS + (
         ObsBlock("group_slip", "G", "group_slip", 1.0, "", "mean wheel slip of each brake group, (omega R - u) / "
@@ -408,17 +409,15 @@ class BrakeBendTask(ArticTask):
     def frame_fields_compiled(self, base, prev, reset, rows, partial):
         N, U = self.N, self.U
         keep = (lambda name, shape: getattr(prev, name).copy()) if partial else (lambda name, shape: np.empty(shape))
-        out = {"group_slip": keep("group_slip", (N, self.G)), "curvature_ahead": keep("curvature_ahead", (N, 4)),
+        out = {"group_slip": keep("group_slip", (N, self.G)), "curvature_ahead": base.pop("curvature_ahead"),
                "brake_t0": keep("brake_t0", N), "pedal": keep("pedal", N),
                "lateral_deviation": keep("lateral_deviation", N), "yaw_departure": keep("yaw_departure", (N, U))}
-        st, proj = base["state"], base["preview"]
+        st = base["state"]
         _frame_fields_rows(rows, reset, prev is not None, prev.brake_t0 if prev is not None else st.t, st.t,
                            base["front_s"], self.ep["brake_at_m"], float(self.cfg["brake_ramp_s"]), base["wheel_slip"],
                            self.group_of_axle, self._group_size, base["unit_lane_error"], base["unit_route_index"],
                            st.yaw, self.routes.heading, out["group_slip"], out["brake_t0"], out["pedal"],
                            out["lateral_deviation"], out["yaw_departure"])
-        curvature_ahead_rows(rows, self.routes.s, self.routes.curvature, proj.s, CURVATURE_AHEAD_M, proj.index,
-                             out["curvature_ahead"])
         return out
 
     def apply_action_compiled(self, a):
@@ -452,7 +451,7 @@ class BrakeBendTask(ArticTask):
 @njit(cache=True, error_model="numpy")
 def _frame_fields_rows(rows, reset, has_prev, prev_t0, t, front_s, brake_at, ramp, wheel_slip, group_of_axle,
                        group_size, unit_lat, unit_idx, yaw, route_heading, group_slip, t0_out, pedal, lat_dev, yaw_dep):
-    """``BrakeBendTask.frame_fields`` of environments ``rows`` (curvature ahead: ``curvature_ahead_rows``)."""
+    """``BrakeBendTask.frame_fields`` of environments ``rows`` (the curvature ahead comes with the common frame)."""
     G = group_size.shape[0]
     A = group_of_axle.shape[0]
     U = yaw.shape[1]

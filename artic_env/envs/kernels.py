@@ -68,14 +68,16 @@ def trail_append_row(buf, count, hints, n, x, y, ds):
 @njit(cache=True, error_model="numpy")
 def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg, rear, hitch, axle_xy, axle_unit,
                rxy, rs, rhd, rk, buf, count, trail_ds, trail_hint, preview_m, back, ahead, lat_gain, soft, heading_gain,
-               unit_lane, ul_back, ul_ahead, jackknife_deg,
+               unit_lane, ul_back, ul_ahead, jackknife_deg, look, look_from_front,
                p_s, p_lat, p_hd, p_k, p_idx, front_s, heading_error, unit_lat, unit_idx, off, trail_hd, art, art_rate,
-               jack, rollover, ltr, steer_heading, steer_atan_arg):
+               jack, rollover, ltr, steer_heading, steer_atan_arg, curv_ahead):
     """The common frame quantities of environments ``rows`` (see ``ArticTask.build_frame``), written into the
     output arrays (the other rows are left as they are). ``search[n]``: a reset, every search over the whole
     route and trail; ``first_trail``: the trail has no tracked points yet (its first frame); ``grow``: the lead
     point joins the trail first. ``steer_heading`` and ``steer_atan_arg`` are the driver's heading term and the
-    argument of its arctan (the caller adds ``np.arctan`` of it)."""
+    argument of its arctan (the caller adds ``np.arctan`` of it). ``curv_ahead`` (N, len(look)): the route
+    curvature ``look`` ahead of the preview point (of the front axle with ``look_from_front``), as
+    ``RouteBatch.curvature_at(s + look, preview index)`` gives it (a task's ``frame_curvature_ahead``)."""
     U = yaw.shape[1]
     C = U - 1
     A = axle_unit.shape[0]
@@ -85,7 +87,7 @@ def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg
     for r in range(R):
         if r + PREFETCH_AHEAD < R:
             touched += _prefetch(rows[r + PREFETCH_AHEAD], search, p_idx, unit_idx, unit_lane, trail_hint, rxy, rs, rhd,
-                                 rk, buf, back, ahead)
+                                 rk, buf, back, ahead, look)
         n = rows[r]
         full = search[n]
         # the trail of the lead point (hitch 0, else the tractor's CG)
@@ -110,6 +112,10 @@ def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg
         p_idx[n] = bj
         front_s[n] = p_s[n] - preview_m
         heading_error[n] = wrap_angle_fast(p_hd[n] - yaw[n, 0])
+        j = bj
+        for m in range(look.shape[0]):  # (RouteBatch.curvature_at's search from the projection's segment)
+            j = _search_from(rs[n], (front_s[n] if look_from_front else p_s[n]) + look[m], j)
+            curv_ahead[n, m] = rk[n, min(max(j, 1), K - 1)]
         # every unit's CG and rear end from the route
         if unit_lane:
             for m in range(2 * U):
@@ -169,7 +175,7 @@ PREFETCH_AHEAD = 8  # environments: ``frame_core`` reads this far ahead's route 
 
 
 @njit(cache=True, error_model="numpy")
-def _prefetch(q, search, p_idx, unit_idx, unit_lane, trail_hint, rxy, rs, rhd, rk, buf, back, ahead):
+def _prefetch(q, search, p_idx, unit_idx, unit_lane, trail_hint, rxy, rs, rhd, rk, buf, back, ahead, look):
     """Read one value per cache line of the route and trail windows environment ``q`` will search (a software
     prefetch: each environment's route and trail are far in memory from the next one's and usually out of cache
     after a dynamics step; the loads overlap with the work on the environments before it). Returns their sum,
@@ -190,24 +196,15 @@ def _prefetch(q, search, p_idx, unit_idx, unit_lane, trail_hint, rxy, rs, rhd, r
         acc += rxy[q, j, 0]
     j = min(max(p_idx[q], 0), K - 1)
     acc += rs[q, j] + rhd[q, j] + rk[q, j]
+    if look.shape[0]:  # the curvature look-ahead's samples (at least 0.25 m apart)
+        for i in range(j + 8, min(j + 4 * int(look[look.shape[0] - 1]) + 9, K), 8):  # 8 values per 64-byte line
+            acc += rs[q, i] + rk[q, i]
     nb = buf.shape[1]
     for i in range(trail_hint.shape[1]):
         h = trail_hint[q, i]
         for j in range(max(h - 15, 0), min(h + 17, nb), 4):
             acc += buf[q, j, 0]
     return acc
-
-
-@njit(cache=True, error_model="numpy")
-def curvature_ahead_rows(rows, rs, rk, q0, offsets, start, out):
-    """``RouteBatch.curvature_at(q0[:, None] + offsets, start)`` for environments ``rows``, into ``out``."""
-    K = rs.shape[1]
-    for r in range(rows.shape[0]):
-        n = rows[r]
-        j = start[n]
-        for m in range(offsets.shape[0]):
-            j = _search_from(rs[n], q0[n] + offsets[m], j)
-            out[n, m] = rk[n, min(max(j, 1), K - 1)]
 
 
 @njit(cache=True, error_model="numpy")

@@ -86,6 +86,7 @@ class TrailerSteerTask(ArticTask):
     route_capacity = 2000
     requires_steerable_trailer_axles = True
     episode_metrics = ("route_progress",)
+    frame_curvature_ahead = (tuple(CURVATURE_AHEAD_M), True)  # ahead of the front axle
     frame_cls = TrailerSteerFrame
     observation_blocks = (
         ObsBlock("speed", "1", "speed", 5.0, "m/s", "tractor speed"),
@@ -153,6 +154,9 @@ class TrailerSteerTask(ArticTask):
     def frame_fields(self, base, prev, reset):
         s = base["front_s"][:, None] + CURVATURE_AHEAD_M[None, :]
         return {"curvature_ahead": self.routes.curvature_at(s, base["preview"].index)}
+
+    def frame_fields_compiled(self, base, prev, reset, rows, partial):
+        return {"curvature_ahead": base.pop("curvature_ahead")}  # (the common compiled frame's look-ahead)
 
     def apply_action(self, a):
         drive, brake = self.driver.speed(self.state, self.ep["speed"])
