@@ -356,6 +356,15 @@ def _pad_row(xy, s, hd, kappa, i, k, ds, c, sn):
         kappa[i, j] = 0.0
 
 
+def _max_chord(route: Route) -> float:
+    """The longest chord of the route's polyline, from its distances (each chord is the difference of two; the
+    caller's margin covers their rounding), cached on the route (routes are not modified once built)."""
+    m = route.__dict__.get("_max_chord")
+    if m is None or m[0] is not route.s:
+        m = route._max_chord = (route.s, float(np.diff(route.s).max()) if route.s.size > 1 else 0.0)
+    return m[1]
+
+
 def route_from_spec(spec: Any, name: str = "") -> Route:
     """A Route from a YAML value: a list of segments, or a mapping {segments: [...], start_xy_m: [x, y],
     heading_deg: h}."""
@@ -525,6 +534,9 @@ class RouteBatch:
         self.heading = np.zeros((N, self.K))
         self.curvature = np.zeros((N, self.K))
         self.length = np.zeros(N)
+        # an upper bound on every chord of each row (the route's and the padding's): a point farther than this plus
+        # the best distance so far from a chord's start cannot be closer to that chord (the compiled searches skip it)
+        self.max_chord = np.zeros(N)
         self.routes = [None] * N
         for i, r in enumerate(routes):
             self.set(i, r)
@@ -545,6 +557,7 @@ class RouteBatch:
             h = route.heading[-1]
             _pad_row(self.xy, self.s, self.heading, self.curvature, i, k, float(route.ds), math.cos(h), math.sin(h))
         self.length[i] = route.length
+        self.max_chord[i] = max(_max_chord(route), float(route.ds)) * (1.0 + 1e-9) + 1e-9
         self.routes[i] = route
 
     def project(self, pts: np.ndarray, hint: np.ndarray | None = None, back: int = 8, ahead: int = 40,

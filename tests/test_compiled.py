@@ -187,3 +187,25 @@ def test_threads_give_the_same_numbers_and_are_checked(monkeypatch):
     monkeypatch.delenv("ARTIC_THREADS")
     with pytest.raises(ValueError, match="threads must be a whole number"):
         BrakeBendTask(2, threads=0)
+
+
+def test_pruned_polyline_search_equals_the_full_one():
+    """``kernels.closest_pruned`` skips segments that cannot be the closest: the same answer as
+    ``roads.closest_on_polyline`` over the same window, on wiggly and looping polylines, near and far points."""
+    from artic_env.envs.kernels import closest_pruned
+    from artic_env.roads import closest_on_polyline
+    rng = np.random.default_rng(3)
+    for trial in range(200):
+        K = int(rng.integers(3, 300))
+        steps = rng.uniform(0.05, 1.0, (K, 1)) * np.stack([np.cos(np.cumsum(rng.normal(0, 0.5, K))),
+                                                           np.sin(np.cumsum(rng.normal(0, 0.5, K)))], axis=1)
+        xy = (np.cumsum(steps, axis=0) + rng.uniform(-1e3, 1e3, 2))[None]
+        if trial % 7 == 0:
+            xy[0, K // 2] = xy[0, K // 3]  # a repeated point (a zero-length chord)
+        lmax = float(np.hypot(*np.diff(xy[0], axis=0).T).max()) * (1 + 1e-9) + 1e-9
+        for _ in range(20):
+            lo = int(rng.integers(0, K - 1))
+            hi = int(rng.integers(lo + 1, K))
+            p = xy[0, int(rng.integers(0, K))] + rng.normal(0, [0.01, 1.0, 30.0][int(rng.integers(3))], 2)
+            assert_identical(closest_on_polyline(xy, 0, lo, hi, p[0], p[1]), closest_pruned(xy, 0, lo, hi, p[0], p[1], lmax),
+                             f"trial {trial}, window {lo}..{hi}")

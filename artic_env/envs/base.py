@@ -643,7 +643,7 @@ class ArticTask:
         c_yaw, s_yaw = np.cos(st.yaw), np.sin(st.yaw)
         kernels.frame_core(
             rows, search, first_trail, grow, st.yaw, st.vel, st.tyre[..., dyn.T_FZQS], c_yaw, s_yaw, geo["cg"],
-            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading, rt.curvature, tr.buf,
+            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading, rt.curvature, rt.max_chord, tr.buf,
             tr.count, float(tr.ds), trail_hint, float(g.preview_m), d.window_back, d.window_ahead,
             float(g.lateral_gain), float(g.soft_speed), float(g.heading_gain), ul, 6, 14,
             float(self.cfg.get("jackknife_deg", np.inf)), look, look_front, out["p_s"], out["p_lat"], out["p_hd"],

@@ -16,13 +16,41 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from ..dynamics.common import wrap_angle_fast
 from ..metrics import trail_closest_row
-from ..roads import _search_from, closest_on_polyline
+from ..roads import _search_from
 
 DEG = 180.0 / math.pi  # np.degrees(x) is x * (180 / pi), bit for bit
+
+
+@intrinsic
+def prefetch(typingctx, arr, i, j):
+    """Ask the CPU to start loading the cache line of ``arr[i, j]`` (``arr[i, j, 0]`` for 3-D) and go on (LLVM's
+    ``llvm.prefetch``: a hint, no effect on any result)."""
+    if not isinstance(arr, types.Array) or arr.ndim not in (2, 3):
+        return None
+    sig = types.void(arr, i, j)
+
+    def codegen(context, builder, signature, args):
+        ary_t = signature.args[0]
+        ary = context.make_array(ary_t)(context, builder, args[0])
+        idx = [context.cast(builder, args[1], signature.args[1], types.intp),
+               context.cast(builder, args[2], signature.args[2], types.intp)]
+        idx += [context.get_constant(types.intp, 0)] * (ary_t.ndim - 2)
+        ptr = cgutils.get_item_pointer(context, builder, ary_t, ary, idx)
+        i8p = ir.IntType(8).as_pointer()
+        i32 = ir.IntType(32)
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32]),
+                                            "llvm.prefetch.p0i8")
+        # read, keep in all cache levels, data cache
+        builder.call(fn, [builder.bitcast(ptr, i8p), ir.Constant(i32, 0), ir.Constant(i32, 3), ir.Constant(i32, 1)])
+        return context.get_dummy_value()
+    return sig, codegen
 
 
 # numpy's own comparisons (which operand wins for equal values, signed zeros, NaN), for bit-identical results
@@ -43,6 +71,42 @@ def npclip(x, lo, hi):
     """``np.clip(x, lo, hi)``."""
     t = x if (x != x or x > lo) else lo
     return t if (t != t or t < hi) else hi
+
+
+@njit(cache=True, error_model="numpy")
+def closest_pruned(xy, n, lo, hi, px, py, lmax):
+    """``roads.closest_on_polyline`` (the same segment, fraction, squared distance and side, bit for bit) without
+    the projection onto a segment whose start is farther from the point than the best distance so far plus
+    ``lmax``, an upper bound on the chords' lengths: every point of that segment is farther than the best, so it
+    could not replace it (with margins far beyond the rounding of either distance)."""
+    best = 1e300
+    bj = lo
+    bt = 0.0
+    thr = math.inf
+    for j in range(lo, hi):
+        ax = xy[n, j, 0]
+        ay = xy[n, j, 1]
+        qx = px - ax
+        qy = py - ay
+        if qx * qx + qy * qy > thr:
+            continue
+        dx = xy[n, j + 1, 0] - ax
+        dy = xy[n, j + 1, 1] - ay
+        L2 = max(dx * dx + dy * dy, 1e-12)
+        t = min(max(((px - ax) * dx + (py - ay) * dy) / L2, 0.0), 1.0)
+        ex = px - (ax + t * dx)
+        ey = py - (ay + t * dy)
+        d2 = ex * ex + ey * ey
+        if d2 < best:
+            best = d2
+            bj = j
+            bt = t
+            r = math.sqrt(best) * (1.0 + 1e-9) + lmax + 1e-9
+            thr = r * r * (1.0 + 1e-9)
+    dx = xy[n, bj + 1, 0] - xy[n, bj, 0]
+    dy = xy[n, bj + 1, 1] - xy[n, bj, 1]
+    cr = dx * (py - (xy[n, bj, 1] + bt * dy)) - dy * (px - (xy[n, bj, 0] + bt * dx))
+    return bj, bt, best, (1.0 if cr > 0 else (-1.0 if cr < 0 else 0.0))
 
 
 @njit(cache=True, error_model="numpy")
@@ -67,7 +131,7 @@ def trail_append_row(buf, count, hints, n, x, y, ds):
 
 @njit(cache=True, error_model="numpy")
 def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg, rear, hitch, axle_xy, axle_unit,
-               rxy, rs, rhd, rk, buf, count, trail_ds, trail_hint, preview_m, back, ahead, lat_gain, soft, heading_gain,
+               rxy, rs, rhd, rk, lmax, buf, count, trail_ds, trail_hint, preview_m, back, ahead, lat_gain, soft, heading_gain,
                unit_lane, ul_back, ul_ahead, jackknife_deg, look, look_from_front,
                p_s, p_lat, p_hd, p_k, p_idx, front_s, heading_error, unit_lat, unit_idx, off, trail_hd, art, art_rate,
                jack, rollover, ltr, steer_heading, steer_atan_arg, curv_ahead):
@@ -101,10 +165,10 @@ def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg
         py = axle_xy[n, 0, 1] + preview_m * s_yaw[n, 0]
         hint = p_idx[n]
         if full:
-            hint = closest_on_polyline(rxy, n, 0, K - 1, px, py)[0]
+            hint = closest_pruned(rxy, n, 0, K - 1, px, py, lmax[n])[0]
         lo = max(hint - back, 0)
         hi = min(hint + ahead, K - 1)
-        bj, bt, d2, sg = closest_on_polyline(rxy, n, lo, hi, px, py)
+        bj, bt, d2, sg = closest_pruned(rxy, n, lo, hi, px, py, lmax[n])
         p_lat[n] = sg * math.sqrt(d2)
         p_s[n] = rs[n, bj] + bt * (rs[n, bj + 1] - rs[n, bj])
         p_hd[n] = rhd[n, bj] + bt * (rhd[n, bj + 1] - rhd[n, bj])
@@ -123,8 +187,8 @@ def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg
                 qy = cg[n, m // 2, 1] if m % 2 == 0 else rear[n, m // 2, 1]
                 h = unit_idx[n, m]
                 if full:
-                    h = closest_on_polyline(rxy, n, 0, K - 1, qx, qy)[0]
-                bj, bt, d2, sg = closest_on_polyline(rxy, n, max(h - ul_back, 0), min(h + ul_ahead, K - 1), qx, qy)
+                    h = closest_pruned(rxy, n, 0, K - 1, qx, qy, lmax[n])[0]
+                bj, bt, d2, sg = closest_pruned(rxy, n, max(h - ul_back, 0), min(h + ul_ahead, K - 1), qx, qy, lmax[n])
                 unit_lat[n, m] = sg * math.sqrt(d2)
                 unit_idx[n, m] = bj
         # each trailing unit's rear end from the lead point's trail
@@ -176,10 +240,9 @@ PREFETCH_AHEAD = 8  # environments: ``frame_core`` reads this far ahead's route 
 
 @njit(cache=True, error_model="numpy")
 def _prefetch(q, search, p_idx, unit_idx, unit_lane, trail_hint, rxy, rs, rhd, rk, buf, back, ahead, look):
-    """Read one value per cache line of the route and trail windows environment ``q`` will search (a software
-    prefetch: each environment's route and trail are far in memory from the next one's and usually out of cache
-    after a dynamics step; the loads overlap with the work on the environments before it). Returns their sum,
-    unused, so that the reads stay."""
+    """Prefetch hints for the route and trail windows environment ``q`` will search (each environment's route and
+    trail are far in memory from the next one's and usually out of cache after a dynamics step; the loads then
+    overlap with the work on the environments before it). Returns 0.0."""
     if search[q]:
         return 0.0
     K = rs.shape[1]
@@ -191,20 +254,25 @@ def _prefetch(q, search, p_idx, unit_idx, unit_lane, trail_hint, rxy, rs, rhd, r
             hi = max(hi, unit_idx[q, m])
     lo = min(max(lo - back, 0), K - 1)
     hi = min(max(hi + ahead, 0), K - 1)
-    acc = 0.0
     for j in range(lo, hi + 1, 4):  # 4 points of 16 bytes per 64-byte line
-        acc += rxy[q, j, 0]
+        prefetch(rxy, q, j)
     j = min(max(p_idx[q], 0), K - 1)
-    acc += rs[q, j] + rhd[q, j] + rk[q, j]
+    end = j + 1
     if look.shape[0]:  # the curvature look-ahead's samples (at least 0.25 m apart)
-        for i in range(j + 8, min(j + 4 * int(look[look.shape[0] - 1]) + 9, K), 8):  # 8 values per 64-byte line
-            acc += rs[q, i] + rk[q, i]
+        end = min(j + 4 * int(look[look.shape[0] - 1]) + 9, K)
+    for i in range(j, end, 8):  # 8 values per 64-byte line
+        prefetch(rs, q, i)
+        prefetch(rk, q, i)
+    prefetch(rhd, q, j)
+    if unit_lane:  # (the route heading at the units' CGs: BrakeBend's yaw departure)
+        for m in range(0, unit_idx.shape[1], 2):
+            prefetch(rhd, q, min(max(unit_idx[q, m], 0), K - 1))
     nb = buf.shape[1]
     for i in range(trail_hint.shape[1]):
         h = trail_hint[q, i]
         for j in range(max(h - 15, 0), min(h + 17, nb), 4):
-            acc += buf[q, j, 0]
-    return acc
+            prefetch(buf, q, j)
+    return 0.0
 
 
 @njit(cache=True, error_model="numpy")
