@@ -53,7 +53,9 @@ def make_training_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict, mon
     from stable_baselines3.common.vec_env import VecMonitor
 
     from artic_env.sb3 import make_vec_env
-    venv = make_vec_env(env_id, n_envs, seed=seed, **env_kwargs)
+    # infos="done": only finished environments' info dicts are built (all that VecMonitor, VecNormalize, the
+    # algorithms and EvalCallback read)
+    venv = make_vec_env(env_id, n_envs, seed=seed, infos="done", **env_kwargs)
     return VecMonitor(venv, filename=monitor_path, info_keywords=("is_success",))
 
 

@@ -5,9 +5,10 @@
     model = stable_baselines3.PPO("MlpPolicy", venv)
 
 SB3 conventions: ``reset()`` returns observations only; ``step_wait()`` returns (obs, rewards, dones,
-infos) with one info dict per environment; a finished environment is reset in the same step, its last
-observation in ``infos[i]["terminal_observation"]`` and ``infos[i]["TimeLimit.truncated"]`` true when the
-episode hit its step limit rather than terminating.
+infos) with one info dict per environment (with ``infos="done"``, empty but for the environments that
+finished); a finished environment is reset in the same step, its last observation in
+``infos[i]["terminal_observation"]`` and ``infos[i]["TimeLimit.truncated"]`` true when the episode hit its
+step limit rather than terminating.
 """
 from __future__ import annotations
 
@@ -27,8 +28,15 @@ def _task_class(env_id: str):
     return getattr(importlib.import_module(mod), cls).task_cls
 
 
+INFO_MODES = ("all", "done")
+
+
 class ArticSB3VecEnv(VecEnv):
-    def __init__(self, env_id: str, n_envs: int, seed: int | None = None, **env_kwargs):
+    def __init__(self, env_id: str, n_envs: int, seed: int | None = None, infos: str = "all", **env_kwargs):
+        if infos not in INFO_MODES:
+            raise ValueError(f"infos must be one of {INFO_MODES} (every environment's step info, or only those of "
+                             f"environments whose episode ended in the step), got {infos!r}")
+        self.infos = infos
         self.task = _task_class(env_id)(n_envs, **env_kwargs)
         obs_space, act_space = _spaces(self.task)
         self.render_mode = None
@@ -62,14 +70,19 @@ class ArticSB3VecEnv(VecEnv):
         obs, r, term, trunc, info = self.task.step(self._actions)
         obs = np.clip(obs, -OBS_LIMIT, OBS_LIMIT).astype(np.float32)
         done = term | trunc
-        infos = _per_env_infos(info, self.num_envs)
+        if self.infos == "all":
+            infos = _per_env_infos(info, self.num_envs)
+        else:  # only the environments that finished (SB3's wrappers and algorithms read no other)
+            infos = [{} for _ in range(self.num_envs)]
+            for i in np.flatnonzero(done):
+                infos[i] = {k: _row(v, int(i)) for k, v in info.items()}
         if done.any():
             idx = np.nonzero(done)[0]
             for i in idx:
                 infos[i]["terminal_observation"] = obs[i].copy()
                 infos[i]["TimeLimit.truncated"] = bool(trunc[i] and not term[i])
             self.task.reset_envs(idx)
-            obs[idx] = np.clip(self.task.observe()[idx], -OBS_LIMIT, OBS_LIMIT)
+            obs[idx] = np.clip(self.task.observe(rows=idx), -OBS_LIMIT, OBS_LIMIT)
         return obs, r.astype(np.float32), done, infos
 
     def close(self):
@@ -109,7 +122,10 @@ def _per_env_infos(info: dict, n: int) -> list[dict]:
     return [dict(zip(keys, vals)) for vals in zip(*cols)] if keys else [{} for _ in range(n)]
 
 
-def make_vec_env(env_id: str, n_envs: int, seed: int | None = None, **env_kwargs) -> ArticSB3VecEnv:
+def make_vec_env(env_id: str, n_envs: int, seed: int | None = None, infos: str = "all",
+                 **env_kwargs) -> ArticSB3VecEnv:
     """An SB3 VecEnv of ``n_envs`` environments stepping in one call of the batched core; environment i
-    is seeded with ``seed + i``."""
-    return ArticSB3VecEnv(env_id, n_envs, seed=seed, **env_kwargs)
+    is seeded with ``seed + i``. ``infos="done"`` fills only the info dicts of environments whose episode ended
+    in the step (the others are empty): what ``VecMonitor``, ``VecNormalize``, PPO, SAC and ``EvalCallback``
+    read, without building every environment's info every step (``artic train`` uses it)."""
+    return ArticSB3VecEnv(env_id, n_envs, seed=seed, infos=infos, **env_kwargs)

@@ -10,8 +10,10 @@ of them drawn before timing):
 - the environment's share of a PPO update cycle with the shipped settings (``configs/agents/ppo.yaml``: 64
   envs through ``artic_env.sb3.make_vec_env`` with ``VecMonitor`` and ``VecNormalize`` as ``artic train``
   builds them, n_steps 128, batch 1024, 5 epochs, MlpPolicy [128, 128], torch on one thread): the time in
-  the vector env's ``step_wait`` (the SB3 adapter itself, and with its wrappers) over the wall time of
-  ``PPO.learn`` for ``--ppo-iterations`` rollout + train cycles.
+  the vector env's ``step_wait`` (the SB3 adapter itself, and with its wrappers) over the time of
+  ``PPO.learn`` for ``--ppo-iterations`` rollout + train cycles, with every environment's info dict built each
+  step (``infos="all"``, SB3's default convention) and with only finished environments' (``infos="done"``, what
+  ``artic train`` uses).
 
     python benchmarks/env_throughput.py [--env ArticBrakeBend-v0] [--num-envs 1024] [--seconds 3] [--threads 2]
 
@@ -90,7 +92,7 @@ def kernel_rate(env_id: str, n: int, seconds: float, **kw) -> tuple[float, float
                                  *calls[k % len(calls)][2], **calls[k % len(calls)][3]), n, seconds)
 
 
-def ppo_share(env_id: str, iterations: int) -> dict:
+def ppo_share(env_id: str, iterations: int, infos: str = "all") -> dict:
     """Seconds of ``PPO.learn`` for ``iterations`` rollout + train cycles with the shipped settings, and the
     seconds spent in the SB3 adapter's ``step_wait`` and in the wrapped env's ``step_wait``."""
     import torch
@@ -99,7 +101,7 @@ def ppo_share(env_id: str, iterations: int) -> dict:
 
     from artic_env.sb3 import make_vec_env
     torch.set_num_threads(1)
-    raw = make_vec_env(env_id, 64, seed=0)
+    raw = make_vec_env(env_id, 64, seed=0, **({"infos": infos} if infos != "all" else {}))
     venv = VecNormalize(VecMonitor(raw, info_keywords=("is_success",)), norm_obs=True, norm_reward=True, gamma=0.99)
     spent = {"adapter": 0.0, "wrapped": 0.0, "adapter_cpu": 0.0, "wrapped_cpu": 0.0}
 
@@ -165,12 +167,18 @@ def main() -> None:
         ref = kern if f"N = {big}" in name else kern_small
         print(f"| {name} | {cpu:,.0f} | {wall:,.0f} | {cpu / ref[1]:.2f} | {cpu / sync[1]:.1f} |")
     if a.ppo_iterations:
-        p = ppo_share(a.env, a.ppo_iterations)
+        import inspect
+
+        from artic_env.sb3 import make_vec_env
+        modes = ["all"] + (["done"] if "infos" in inspect.signature(make_vec_env).parameters else [])
         print(f"\nPPO (64 envs, n_steps 128, batch 1024, 5 epochs, torch 1 thread), {a.ppo_iterations} rollout + train "
-              f"cycles: {p['total_cpu']:.1f} s CPU ({p['total']:.1f} s wall); the SB3 adapter's step_wait "
-              f"{100 * p['adapter_cpu'] / p['total_cpu']:.1f} % of the CPU time ({100 * p['adapter'] / p['total']:.1f} % "
-              f"of the wall time), with VecMonitor and VecNormalize {100 * p['wrapped_cpu'] / p['total_cpu']:.1f} % "
-              f"({100 * p['wrapped'] / p['total']:.1f} %)")
+              f"cycles; the environment's share of the time:")
+        for infos in modes:
+            p = ppo_share(a.env, a.ppo_iterations, infos)
+            print(f"- make_vec_env(infos={infos!r}): {p['total_cpu']:.1f} s CPU ({p['total']:.1f} s wall); the SB3 "
+                  f"adapter's step_wait {100 * p['adapter_cpu'] / p['total_cpu']:.1f} % of the CPU time "
+                  f"({100 * p['adapter'] / p['total']:.1f} % of the wall time), with VecMonitor and VecNormalize "
+                  f"{100 * p['wrapped_cpu'] / p['total_cpu']:.1f} % ({100 * p['wrapped'] / p['total']:.1f} %)")
 
 
 if __name__ == "__main__":

@@ -209,3 +209,28 @@ def test_pruned_polyline_search_equals_the_full_one():
             p = xy[0, int(rng.integers(0, K))] + rng.normal(0, [0.01, 1.0, 30.0][int(rng.integers(3))], 2)
             assert_identical(closest_on_polyline(xy, 0, lo, hi, p[0], p[1]), closest_pruned(xy, 0, lo, hi, p[0], p[1], lmax),
                              f"trial {trial}, window {lo}..{hi}")
+
+
+def test_sb3_infos_done_keeps_finished_environments_infos():
+    """``make_vec_env(infos="done")``: the same observations, rewards and dones; finished environments get the full
+    info (terminal observation, TimeLimit.truncated), the others an empty dict."""
+    from artic_env.sb3 import make_vec_env
+    full, lean = (make_vec_env("ArticBrakeBend-v0", 4, seed=1, infos=m, max_episode_steps=20) for m in ("all", "done"))
+    assert_identical(full.reset(), lean.reset(), "reset")
+    rng = np.random.default_rng(0)
+    ends = 0
+    for k in range(45):
+        a = rng.uniform(-1, 1, (4, full.action_space.shape[0])).astype(np.float32)
+        full.step_async(a)
+        lean.step_async(a)
+        (o1, r1, d1, i1), (o2, r2, d2, i2) = full.step_wait(), lean.step_wait()
+        assert_identical((o1, r1, d1), (o2, r2, d2), f"step {k}")
+        for i in range(4):
+            if d1[i]:
+                assert_identical(i1[i], i2[i], f"step {k} env {i}")
+            else:
+                assert i2[i] == {}, f"step {k} env {i}: {i2[i]}"
+        ends += int(d1.sum())
+    assert ends >= 4
+    with pytest.raises(ValueError, match="infos must be one of"):
+        make_vec_env("ArticBrakeBend-v0", 2, infos="some")

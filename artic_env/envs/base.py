@@ -807,16 +807,21 @@ class ArticTask:
                 return v / b.gain if b.gain is not None else v * self._scale(b, sl)
         raise KeyError(f"{self.env_id}: no observation block {name!r}; blocks: {list(self.obs_slices)}")
 
-    def observe(self, frame: Frame | None = None) -> np.ndarray:
-        """The observation (N, n) of ``frame`` (default: the current one), block by block."""
+    def observe(self, frame: Frame | None = None, rows: np.ndarray | None = None) -> np.ndarray:
+        """The observation (N, n) of ``frame`` (default: the current one), block by block; with ``rows``
+        (environment indices) only theirs, (len(rows), n)."""
         f = self.frame if frame is None else frame
+        if rows is not None and not self.compiled:
+            return self.observe(f)[rows]
         if self.compiled:  # the same operations, written into one array (no per-block temporaries)
-            N = self.N
+            N = self.N if rows is None else len(rows)
             obs = np.empty((N, self.observation_size))
             for b, sl, n, gain, div in self._plan:
                 raw = getattr(f, b.source)
                 if b.index is not None:
                     raw = raw[..., b.index]
+                if rows is not None:
+                    raw = raw[rows]
                 if raw.ndim != 2:
                     raw = raw.reshape(N, -1)
                 if raw.shape[1] != n:
@@ -826,7 +831,10 @@ class ArticTask:
                 if gain is not None:
                     np.multiply(raw, gain, out=dst)
                 else:
-                    np.divide(raw, self._scale(b, sl) if div is None else div, out=dst)
+                    d = self._scale(b, sl) if div is None else div
+                    if rows is not None and isinstance(d, np.ndarray) and d.ndim == 2:
+                        d = d[rows]  # (per-environment scales)
+                    np.divide(raw, d, out=dst)
                 if b.clip is not None:
                     np.clip(dst, -b.clip, b.clip, out=dst)
             return obs

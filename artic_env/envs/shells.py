@@ -205,7 +205,7 @@ class ArticVectorEnv(gym.vector.VectorEnv):
                 a[pending] = 0.0  # their actions are ignored (as in SyncVectorEnv), even if not finite
             self.task.reset_envs(pending)
             snap = self.task.snapshot_rows(pending)
-            first_obs = self.task.observe()[pending]
+            first_obs = self.task.observe(rows=pending)
         obs, r, term, trunc, info = self.task.step(a)
         obs = np.clip(obs, -OBS_LIMIT, OBS_LIMIT).astype(np.float32)
         r = np.asarray(r, dtype=np.float64)
@@ -231,7 +231,7 @@ class ArticVectorEnv(gym.vector.VectorEnv):
             infos["final_obs"], infos["_final_obs"] = final_obs, done.copy()
             infos["final_info"], infos["_final_info"] = self._masked_info(info, done), done.copy()
             self.task.reset_envs(idx)
-            obs[idx] = np.clip(self.task.observe()[idx], -OBS_LIMIT, OBS_LIMIT)
+            obs[idx] = np.clip(self.task.observe(rows=idx), -OBS_LIMIT, OBS_LIMIT)
             self._autoreset[:] = False
         else:
             self._autoreset = done.copy()
