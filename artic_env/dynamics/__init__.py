@@ -62,28 +62,37 @@ class State:
     acc: np.ndarray  # (N, U, 2) CG acceleration (a_x, a_y) in the body frame, m/s^2
     contact: np.ndarray  # (N, C) contact yaw moment on the leading unit of each coupling (last substep), N m
 
+    @classmethod
+    def _names(cls) -> tuple[str, ...]:
+        """The field names, in order (cached per class: ``copy`` runs every step)."""
+        names = cls.__dict__.get("_field_names")
+        if names is None:
+            names = tuple(f.name for f in fields(cls))
+            setattr(cls, "_field_names", names)
+        return names
+
     def copy(self) -> "State":
-        return type(self)(*(getattr(self, f.name).copy() for f in fields(self)))
+        return type(self)(*(getattr(self, k).copy() for k in self._names()))
 
     @property
     def n_envs(self) -> int:
         return self.t.shape[0]
 
     def select(self, idx) -> "State":
-        return type(self)(*(getattr(self, f.name)[idx].copy() for f in fields(self)))
+        return type(self)(*(getattr(self, k)[idx].copy() for k in self._names()))
 
     def assign(self, i, other: "State", j=0) -> None:
         if type(other) is not type(self):
             raise TypeError(f"assign: a {type(other).__name__} into a {type(self).__name__} (different models)")
-        for f in fields(self):
-            getattr(self, f.name)[i] = getattr(other, f.name)[j]
+        for k in self._names():
+            getattr(self, k)[i] = getattr(other, k)[j]
 
     def assign_rows(self, idx, other: "State") -> None:
         """Environments ``idx`` (indices) set to ``other``'s rows 0, 1, ... (one per index)."""
         if type(other) is not type(self):
             raise TypeError(f"assign: a {type(other).__name__} into a {type(self).__name__} (different models)")
-        for f in fields(self):
-            getattr(self, f.name)[idx] = getattr(other, f.name)
+        for k in self._names():
+            getattr(self, k)[idx] = getattr(other, k)
 
 
 @dataclass
