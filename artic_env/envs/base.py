@@ -21,6 +21,14 @@ quantities (``frame_cls`` and ``frame_fields``), the observation as named blocks
 in ``configs/envs/<ENV_ID>.yaml``, each beside its domain; keyword arguments of ``gymnasium.make`` override
 them, each checked against its domain (ValueError naming it, its value and the domain), and an unknown
 keyword raises TypeError naming it.
+
+Two paths compute the same numbers, bit for bit (``tests/test_compiled.py``): with ``compiled=True`` (the
+default) the frame is built by one kernel pass over the environments (:mod:`.kernels`; at a partial reset over
+the reset rows only), observations are gathered into one array, and a task's compiled twins
+(``frame_fields_compiled``, ``apply_action_compiled``, ``evaluate_compiled``) replace its numpy hooks where it
+defines them; ``compiled=False`` runs the numpy definitions here and in each env module, the reference.
+``threads`` (default: the ``ARTIC_THREADS`` environment variable, else 1) is the number of threads the
+dynamics kernel steps on.
 """
 from __future__ import annotations
 
@@ -643,13 +651,13 @@ class ArticTask:
         c_yaw, s_yaw = np.cos(st.yaw), np.sin(st.yaw)
         kernels.frame_core(
             rows, search, first_trail, grow, st.yaw, st.vel, st.tyre[..., dyn.T_FZQS], c_yaw, s_yaw, geo["cg"],
-            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading, rt.curvature, rt.max_chord, tr.buf,
-            tr.count, float(tr.ds), trail_hint, float(g.preview_m), d.window_back, d.window_ahead,
-            float(g.lateral_gain), float(g.soft_speed), float(g.heading_gain), ul, 6, 14,
+            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading, rt.curvature,
+            rt.max_chord, tr.buf, tr.count, float(tr.ds), trail_hint, float(g.preview_m), d.window_back,
+            d.window_ahead, float(g.lateral_gain), float(g.soft_speed), float(g.heading_gain), ul, 6, 14,
             float(self.cfg.get("jackknife_deg", np.inf)), look, look_front, out["p_s"], out["p_lat"], out["p_hd"],
-            out["p_k"], out["p_idx"], out["front_s"], out["heading_error"], out["unit_lat"], out["unit_idx"], out["off"],
-            out["trail_hd"], out["art"], out["art_rate"], out["jack"], out["rollover"], out["ltr"], steer_heading,
-            steer_arg, curv)
+            out["p_k"], out["p_idx"], out["front_s"], out["heading_error"], out["unit_lat"], out["unit_idx"],
+            out["off"], out["trail_hd"], out["art"], out["art_rate"], out["jack"], out["rollover"], out["ltr"],
+            steer_heading, steer_arg, curv)
         driver_steer = steer_heading + np.arctan(steer_arg)
         if partial:
             driver_steer = np.where(reset, driver_steer, prev.driver_steer)

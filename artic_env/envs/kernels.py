@@ -4,7 +4,10 @@
 reference, ``compiled=False``); the kernels here compute the same numbers, operation for operation, in one
 loop over the environments (``compiled=True``, the default), and only over the rows asked for, so that a
 partial reset costs what its own environments cost. ``tests/test_compiled.py`` checks that both give
-bit-identical observations, rewards, flags and infos.
+bit-identical observations, rewards, flags, infos and frames. Two things the numpy path does not do change no
+result: the route searches skip segments that provably cannot be the closest (``closest_pruned``), and the
+loops issue prefetch hints for the route and trail windows of the environments a few rows on (in the vector
+env's loop those are out of cache after the dynamics step).
 
 Rules that keep the two paths bit-identical: the same floating-point operations in the same order (no
 ``fastmath``: no reassociation, no fused multiply-add), sums in index order, and no transcendental function
@@ -131,7 +134,8 @@ def trail_append_row(buf, count, hints, n, x, y, ds):
 
 @njit(cache=True, error_model="numpy")
 def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg, rear, hitch, axle_xy, axle_unit,
-               rxy, rs, rhd, rk, lmax, buf, count, trail_ds, trail_hint, preview_m, back, ahead, lat_gain, soft, heading_gain,
+               rxy, rs, rhd, rk, lmax, buf, count, trail_ds, trail_hint, preview_m, back, ahead, lat_gain, soft,
+               heading_gain,
                unit_lane, ul_back, ul_ahead, jackknife_deg, look, look_from_front,
                p_s, p_lat, p_hd, p_k, p_idx, front_s, heading_error, unit_lat, unit_idx, off, trail_hd, art, art_rate,
                jack, rollover, ltr, steer_heading, steer_atan_arg, curv_ahead):
@@ -141,7 +145,9 @@ def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg
     point joins the trail first. ``steer_heading`` and ``steer_atan_arg`` are the driver's heading term and the
     argument of its arctan (the caller adds ``np.arctan`` of it). ``curv_ahead`` (N, len(look)): the route
     curvature ``look`` ahead of the preview point (of the front axle with ``look_from_front``), as
-    ``RouteBatch.curvature_at(s + look, preview index)`` gives it (a task's ``frame_curvature_ahead``)."""
+    ``RouteBatch.curvature_at(s + look, preview index)`` gives it (a task's ``frame_curvature_ahead``). Route
+    searches use ``closest_pruned`` with ``lmax`` (``RouteBatch.max_chord``); the next environments' route and
+    trail windows are prefetched."""
     U = yaw.shape[1]
     C = U - 1
     A = axle_unit.shape[0]
