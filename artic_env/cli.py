@@ -6,7 +6,10 @@
   couplings, rollover threshold estimates, a top-down drawing;
 - ``artic pbs VEHICLE [--load laden|unladen|both] [--trailer-steering unsteered|path-following|MODEL] [--json P]
   [--csv-dir D] [--report P.html] [--set K=V]``: the Performance-Based Standards report card (artic_env/pbs.py);
-- ``artic train ENV_ID [--algo ppo|sac] ...`` and ``artic evaluate ENV_ID --controller C ... [--set K=V]``.
+- ``artic train ENV_ID [--algo ppo|sac] [--seed S | --seeds S ...] [--backend sb3|rllib] ...`` (``agents/train.py``,
+  ``agents/rllib.py``) and ``artic evaluate ENV_ID --controller C [--label L] ... [--json P] [--csv P] [--plot P]
+  [--compare P] [--set K=V]`` (``agents/evaluate.py``);
+- ``artic tune ENV_ID --algo ppo --samples S [--space YAML] ...``: a Ray Tune sweep (the ray extra).
 
 Bad input gives one line ``artic: error: ...`` naming the argument, and a non-zero exit status (2 for
 input, 1 for a run that failed); output paths are checked before a run starts. ``--debug`` (before or
@@ -229,37 +232,147 @@ def cmd_pbs(args) -> int:
     return 0
 
 
+def _require_ray_extra() -> None:
+    """CliError naming the extra when Ray (with RLlib and Tune) is not installed; imports nothing else."""
+    import importlib.util
+    if importlib.util.find_spec("ray") is None:
+        raise CliError("the rllib backend needs the ray extra (pip install 'artic-env[ray]'): no module named 'ray'")
+
+
+def _check_ray_options(args) -> None:
+    if args.num_env_runners is not None and args.num_env_runners < 0:
+        raise CliError(f"--num-env-runners: must be >= 0, got {args.num_env_runners}")
+    if args.envs_per_runner is not None and args.envs_per_runner < 1:
+        raise CliError(f"--envs-per-runner: must be >= 1, got {args.envs_per_runner}")
+    if args.address is not None and not (args.address == "auto" or args.address.startswith("ray://")
+                                         or ":" in args.address):
+        raise CliError(f"--address {args.address}: give ray://HOST:PORT (Ray Client), HOST:PORT of the head "
+                       "node or auto (a node of a running cluster)")
+
+
+def cmd_train_rllib(args) -> int:
+    if args.algo != "ppo":
+        raise CliError(f"--backend rllib: trains ppo only, got --algo {args.algo}")
+    if args.resume:
+        raise CliError("--resume: not available with --backend rllib")
+    _require_ray_extra()
+    from artic_agents.rllib import train
+    train(args.env_id, args.algo, config=args.config, timesteps=args.timesteps, seed=args.seed, out=args.out,
+          num_env_runners=2 if args.num_env_runners is None else args.num_env_runners,
+          envs_per_runner=args.envs_per_runner, address=args.address, max_minutes=args.max_minutes,
+          progress=not args.quiet, command="artic " + " ".join(sys.argv[1:]), env_kwargs=args.env_kwargs)
+    return 0
+
+
 def cmd_train(args) -> int:
     _check_env_id(args.env_id)
+    if args.backend == "sb3":
+        given = [o for o, v in (("--num-env-runners", args.num_env_runners), ("--envs-per-runner", args.envs_per_runner),
+                                ("--address", args.address)) if v is not None]
+        if given:
+            raise CliError(f"{given[0]}: only with --backend rllib")
+    else:
+        _check_ray_options(args)
+        _check_train_common(args)
+        return cmd_train_rllib(args)
     try:
-        from artic_agents.train import load_hyperparameters, train
+        from artic_agents.train import train
         import stable_baselines3  # noqa: F401
     except ImportError as e:  # the train extra is missing
         raise CliError(f"training needs the train extra (pip install 'artic-env[train]'): {e}") from None
-    if args.timesteps is not None and args.timesteps < 1:
-        raise CliError(f"--timesteps: must be >= 1, got {args.timesteps}")
-    if args.max_minutes is not None and not args.max_minutes > 0:
-        raise CliError(f"--max-minutes: must be > 0, got {args.max_minutes}")
-    if args.seed < 0:
-        raise CliError(f"--seed: must be >= 0, got {args.seed}")
-    if args.config is not None and not Path(args.config).is_file():
-        raise CliError(f"--config {args.config}: no such file")
-    try:
-        load_hyperparameters(args.env_id, args.algo, args.config)
-    except (ValueError, TypeError, AttributeError, OSError) as e:
-        raise CliError(f"--config {args.config or '(default)'}: {e}") from None
+    _check_train_common(args)
     if args.resume:
         for f in ("model.zip", "vecnormalize.pkl"):
             if not (Path(args.resume) / f).is_file():
                 raise CliError(f"--resume {args.resume}: no {f} there (a run folder of artic train)")
+    _use_agg()
+    command = "artic " + " ".join(sys.argv[1:])
+    if args.seeds is not None:
+        from artic_agents.train import train_seeds
+        train_seeds(args.env_id, args.algo, args.seeds, config=args.config, timesteps=args.timesteps, out=args.out,
+                    max_minutes=args.max_minutes, progress=not args.quiet, command=command,
+                    final_eval_episodes=args.final_eval_episodes, env_kwargs=args.env_kwargs)
+        return 0
+    train(args.env_id, args.algo, config=args.config, timesteps=args.timesteps, seed=args.seed, out=args.out,
+          resume=args.resume, max_minutes=args.max_minutes, progress=not args.quiet, command=command,
+          final_eval_episodes=args.final_eval_episodes, env_kwargs=args.env_kwargs)
+    return 0
+
+
+def _check_train_common(args) -> None:
+    """The checks of artic train (and tune) that hold for both backends, before any work is done."""
+    from artic_agents.train import load_hyperparameters
+    if args.timesteps is not None and args.timesteps < 1:
+        raise CliError(f"--timesteps: must be >= 1, got {args.timesteps}")
+    if getattr(args, "max_minutes", None) is not None and not args.max_minutes > 0:
+        raise CliError(f"--max-minutes: must be > 0, got {args.max_minutes}")
+    seeds, final_eval = getattr(args, "seeds", None), getattr(args, "final_eval_episodes", None)
+    if seeds is not None:
+        if getattr(args, "backend", "sb3") != "sb3":
+            raise CliError("--seeds: with the sb3 backend only (--backend rllib trains one seed per run)")
+        if args.seed is not None:
+            raise CliError("--seed and --seeds: give one of them (--seeds trains one run per seed)")
+        if getattr(args, "resume", None):
+            raise CliError("--seeds and --resume: resume one run at a time (--seed)")
+        bad = [s for s in seeds if s < 0]
+        if bad:
+            raise CliError(f"--seeds: must be >= 0, got {bad[0]}")
+        dup = sorted({s for s in seeds if seeds.count(s) > 1})
+        if dup:
+            raise CliError(f"--seeds: seed {dup[0]} given more than once")
+        if final_eval is not None and final_eval < 1:
+            raise CliError("--final-eval-episodes: --seeds aggregates the final evaluations; must be >= 1, got "
+                           f"{final_eval}")
+    if args.seed is not None and args.seed < 0:
+        raise CliError(f"--seed: must be >= 0, got {args.seed}")
+    if seeds is None and args.seed is None:
+        args.seed = 0
+    if final_eval is not None and not 0 <= final_eval <= MAX_EVAL_EPISODES:
+        raise CliError(f"--final-eval-episodes: must be within 0..{MAX_EVAL_EPISODES}, got {final_eval}")
+    if args.config is not None and not Path(args.config).is_file():
+        raise CliError(f"--config {args.config}: no such file")
+    try:
+        hp = load_hyperparameters(args.env_id, args.algo, args.config)
+    except (ValueError, TypeError, AttributeError, OSError) as e:
+        raise CliError(f"--config {args.config or '(default)'}: {e}") from None
+    from .scenarios import parse_set
+    args.env_kwargs = parse_set(getattr(args, "set", None) or []) or None
+    if args.env_kwargs:  # checked against the env's domains now, not after the model is built
+        import gymnasium as gym
+        try:
+            gym.make(args.env_id, **{**(hp.get("env_kwargs") or {}), **args.env_kwargs}).close()
+        except (ValueError, TypeError) as e:
+            raise CliError(f"--set: {e}") from None
     if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
         raise CliError(f"--out {args.out}: is a file; give a folder")
     if args.out:
-        check_output(str(Path(args.out) / "command.txt"), "--out")
+        check_output(str(Path(args.out) / ("seeds_summary.json" if seeds else "command.txt")), "--out")
     _use_agg()
-    train(args.env_id, args.algo, config=args.config, timesteps=args.timesteps, seed=args.seed, out=args.out,
-          resume=args.resume, max_minutes=args.max_minutes, progress=not args.quiet,
-          command="artic " + " ".join(sys.argv[1:]))
+
+
+def cmd_tune(args) -> int:
+    _check_env_id(args.env_id)
+    if args.algo != "ppo":
+        raise CliError(f"--algo: artic tune sweeps ppo only, got {args.algo}")
+    if args.samples < 1:
+        raise CliError(f"--samples: must be >= 1, got {args.samples}")
+    if args.max_concurrent is not None and args.max_concurrent < 1:
+        raise CliError(f"--max-concurrent: must be >= 1, got {args.max_concurrent}")
+    _check_ray_options(args)
+    _check_train_common(args)
+    if args.space is not None and not Path(args.space).is_file():
+        raise CliError(f"--space {args.space}: no such file")
+    from artic_agents.rllib import load_space
+    try:
+        load_space(args.env_id, args.space)
+    except (ValueError, TypeError, AttributeError, OSError) as e:
+        raise CliError(f"--space {args.space or '(default)'}: {e}") from None
+    _require_ray_extra()
+    from artic_agents.rllib import tune_ppo
+    tune_ppo(args.env_id, args.samples, space=args.space, config=args.config, timesteps=args.timesteps,
+             seed=args.seed, out=args.out, num_env_runners=args.num_env_runners or 0,
+             envs_per_runner=args.envs_per_runner, address=args.address, max_concurrent=args.max_concurrent,
+             command="artic " + " ".join(sys.argv[1:]))
     return 0
 
 
@@ -273,14 +386,34 @@ def cmd_evaluate(args) -> int:
         raise CliError(f"--episodes: must be within 1..{MAX_EVAL_EPISODES}, got {args.episodes}")
     if args.seed < 0:
         raise CliError(f"--seed: must be >= 0, got {args.seed}")
+    from artic_agents.evaluate import compare_path, controller_labels, run
+    try:
+        labels = controller_labels(args.controller, args.label)
+    except ValueError as e:
+        raise CliError(str(e)) from None
     check_output(args.json, "--json")
+    check_output(args.csv, "--csv")
     if args.plot:
         check_output(args.plot, "--plot", image_formats())
+        if args.compare is None:
+            check_output(str(compare_path(args.plot)), "--plot")
+    if args.compare:
+        check_output(args.compare, "--compare", image_formats())
+    if args.plot or args.compare:
         _use_agg()
     env_kwargs = parse_set(args.set or [])
-    from artic_agents.evaluate import run
-    run(args.env_id, args.controller, args.episodes, args.seed, args.json, args.plot, env_kwargs=env_kwargs)
+    run(args.env_id, args.controller, args.episodes, args.seed, args.json, args.plot, env_kwargs=env_kwargs,
+        csv_path=args.csv, compare=args.compare, labels=labels, progress=not args.quiet)
     return 0
+
+
+def ray_options(p: argparse.ArgumentParser, runners_default: str) -> None:
+    p.add_argument("--num-env-runners", type=int, help=f"Ray env runners (rllib; default {runners_default})")
+    p.add_argument("--envs-per-runner", type=int,
+                   help="environments in each env runner's native vector env (rllib; default: the config's n_envs "
+                        "shared out over the runners)")
+    p.add_argument("--address", help="Ray cluster to run on (rllib): ray://HEAD:10001 (Ray Client) or auto (on a node "
+                   "of the cluster); default: a local Ray")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -325,29 +458,65 @@ def _parser() -> argparse.ArgumentParser:
                    help="override a scheme value by dotted key, e.g. manoeuvres.lane_change.speed_kmh=80")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_pbs)
-    p = sub.add_parser("train", parents=[dbg], help="train PPO or SAC (stable-baselines3) on an environment")
+    p = sub.add_parser("train", parents=[dbg], help="train PPO or SAC (stable-baselines3), or PPO on Ray RLlib, on an "
+                       "environment")
     p.add_argument("env_id")
     p.add_argument("--algo", choices=("ppo", "sac"), default="ppo")
+    p.add_argument("--backend", choices=("sb3", "rllib"), default="sb3",
+                   help="sb3: stable-baselines3 in this process; rllib: Ray RLlib env runners (the ray extra)")
+    ray_options(p, runners_default="2")
     p.add_argument("--config", help="hyperparameter YAML (default: the package's configs/agents/ALGO.yaml)")
     p.add_argument("--timesteps", type=int, help="training steps (default from the config; with --resume, additional)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", help="run folder (default runs/ENV_ALGO_sSEED_TIME under the current folder)")
+    p.add_argument("--seed", type=int, help="seed of the run (default 0)")
+    p.add_argument("--seeds", type=int, nargs="+", metavar="SEED",
+                   help="train one run per seed, one after another, and aggregate their final evaluations (IQM, "
+                        "bootstrap intervals, the median seed) in seeds_summary.json and seeds_summary.md")
+    p.add_argument("--out", help="run folder (default runs/ENV_ALGO_sSEED_TIME under the current folder); with --seeds "
+                                 "the folder of the runs and the summary (default runs/ENV_ALGO_seedsS1-S2-..._TIME)")
     p.add_argument("--resume", help="start from the model.zip and vecnormalize.pkl in this run folder (the new run goes to --out; "
                         "--timesteps then counts additional steps)")
-    p.add_argument("--max-minutes", type=float, help="stop after this much wall time")
+    p.add_argument("--max-minutes", type=float, help="stop after this much wall time (per seed with --seeds)")
+    p.add_argument("--final-eval-episodes", type=int, metavar="E",
+                   help="evaluate the final model on E episodes from seed 50000 into train_summary.json (default: the "
+                        "config's final_eval_episodes, else 0; with --seeds 100)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="environment keyword for training, evaluation and the final evaluation, e.g. "
+                        "vehicle=b-double (repeatable; recorded in the run's config.yaml)")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)
+    p = sub.add_parser("tune", parents=[dbg], help="a Ray Tune sweep of PPO (RLlib) hyperparameters, scored by the "
+                       "task's success rate (the ray extra)")
+    p.add_argument("env_id")
+    p.add_argument("--algo", choices=("ppo",), default="ppo")
+    p.add_argument("--samples", type=int, required=True, help="trials (times each grid value)")
+    p.add_argument("--space", help="search space YAML (default: the package's configs/tune/ppo.yaml)")
+    p.add_argument("--config", help="hyperparameter YAML the sweep starts from (default: configs/agents/ppo.yaml)")
+    p.add_argument("--timesteps", type=int, help="environment steps per trial (default from the config)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", help="sweep folder (default runs/ENV_ppo_tune_sSEED_TIME)")
+    p.add_argument("--max-concurrent", type=int, help="trials at once (default: as many as the CPUs allow)")
+    ray_options(p, runners_default="0: sampling in each trial's own process")
+    p.set_defaults(func=cmd_tune)
     p = sub.add_parser("evaluate", parents=[dbg], help="evaluate controllers on a fixed set of episodes")
     p.add_argument("env_id")
     p.add_argument("--controller", action="append", required=True,
                    help="driver, ebs, esc, unsteered, path-following, ra-feedback, lqr, a shipped model id (artic list, e.g. "
-                        "ArticBrakeBend-v0_ppo) or a model .zip path (repeatable)")
+                        "ArticBrakeBend-v0_ppo), a model .zip path or the run folder of artic train --backend rllib "
+                        "(repeatable)")
+    p.add_argument("--label", action="append",
+                   help="the name of a controller's row (repeatable: one per --controller, in the same order; default: "
+                        "the controller, a model's file name, or its run folder's name for artic train's model.zip)")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--json", help="write the metrics here")
-    p.add_argument("--plot", help="write trajectories and time histories of a few episodes here")
+    p.add_argument("--json", help="write the metrics here: means, 95 %% intervals, failure rates, per-episode rows")
+    p.add_argument("--csv", help="write the per-episode rows of every controller here (a controller column)")
+    p.add_argument("--plot", help="write trajectories and time histories of a few episodes here, and the metric "
+                                  "comparison beside it (NAME_metrics.EXT) unless --compare says where")
+    p.add_argument("--compare", help="write the metric comparison here: success with intervals, failure kinds, "
+                                     "distributions of off-tracking, stopping distance and the task metrics")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="environment keyword, e.g. model=spatial or vehicle=b-double (repeatable)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_evaluate)
     return ap
 

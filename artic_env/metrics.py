@@ -20,6 +20,8 @@ from .dynamics.common import side_lifted, wrap_angle_fast
 from .dynamics.params import Params
 from .roads import closest_on_polyline
 
+TRAIL_CURVATURE_HALF_WINDOW = 4  # chords each side of the closest one in PathHistory.curvature (about 2 m)
+
 
 class PathHistory:
     """Batched breadcrumb trail of one point per environment (the path of hitch 0).
@@ -93,6 +95,14 @@ class PathHistory:
         self.hints[key] = out[3].copy()
         return out
 
+    def curvature(self, idx: np.ndarray, half_window: int = TRAIL_CURVATURE_HALF_WINDOW) -> np.ndarray:
+        """Curvature (1/m, positive turning left) of the trail at segments ``idx`` (N, M) (e.g. ``closest``'s
+        index): the heading change from chord idx - half_window to chord idx + half_window over the length of
+        trail between the two chords' midpoints (about 2 m at ds = 0.25; exact on a circle up to the chords'
+        O((ds/R)^2) shortening). The window is clipped to the trail's ends (0 on a trail of one chord)."""
+        idx = np.ascontiguousarray(np.asarray(idx).reshape(self.buf.shape[0], -1), dtype=np.int64)
+        return _trail_curvature(self.buf, self.count, idx, int(half_window))
+
     def offset(self, pts: np.ndarray, hint: np.ndarray | None = None) -> np.ndarray:
         """Signed distance of ``pts`` (N, 2) from the trail, positive towards the inside of the turn."""
         left, _, turn, _ = self.closest(pts, hint)
@@ -159,3 +169,35 @@ def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
         left[n], heading[n], turn[n], idx[n] = trail_closest_row(buf, n, count[n], pts[n, 0], pts[n, 1], hint[n], back,
                                                                  ahead, full, look)
     return left, heading, turn, idx
+
+
+@njit(cache=True, error_model="numpy")
+def trail_curvature_row(buf, n, c, j, half):
+    """``PathHistory.curvature`` of environment ``n`` (its trail ``buf[n]`` of ``c`` points) at segment ``j`` (the
+    compiled frame calls it per environment; ``_trail_curvature`` loops it over the batch)."""
+    last = c - 2  # last valid chord
+    a = min(max(j - half, 0), max(last, 0))
+    b = min(max(j + half, 0), max(last, 0))
+    if b <= a:
+        return 0.0
+    turn = 0.0
+    length = 0.0
+    prev = _seg_heading(buf, n, a, c)
+    for k in range(a, b + 1):
+        ch = math.hypot(buf[n, k + 1, 0] - buf[n, k, 0], buf[n, k + 1, 1] - buf[n, k, 1])
+        length += 0.5 * ch if (k == a or k == b) else ch
+        if k > a:
+            h = _seg_heading(buf, n, k, c)
+            turn += wrap_angle_fast(h - prev)
+            prev = h
+    return turn / length if length > 0.0 else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _trail_curvature(buf, count, idx, half):
+    N, M = idx.shape
+    out = np.zeros((N, M))
+    for n in range(N):
+        for m in range(M):
+            out[n, m] = trail_curvature_row(buf, n, count[n], idx[n, m], half)
+    return out

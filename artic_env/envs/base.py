@@ -44,7 +44,7 @@ from .. import dynamics as dyn
 from ..control.driver import Driver, DriverGains
 from ..dynamics.common import wrap_angle
 from ..dynamics.params import M_CAMBER, M_GRADE, Params, build_params, check_mu
-from ..metrics import PathHistory, ltr, rollover_flags
+from ..metrics import TRAIL_CURVATURE_HALF_WINDOW, PathHistory, ltr, rollover_flags
 from ..roads import Projection, Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
 from . import kernels
@@ -464,7 +464,7 @@ class ArticTask:
         at their reset, without sampling their episodes twice."""
         idx = np.asarray(idx, dtype=np.int64)
         arrays = []
-        for owner in (self, self.trail, self.driver):
+        for owner in self.row_owners():
             for k, v in vars(owner).items():
                 if isinstance(v, np.ndarray) and v.ndim and v.shape[0] == self.N:
                     arrays.append((owner, k, None, v[idx].copy()))
@@ -473,6 +473,19 @@ class ArticTask:
                         if isinstance(vv, np.ndarray) and vv.ndim and vv.shape[0] == self.N:
                             arrays.append((owner, k, kk, vv[idx].copy()))
         return {"idx": idx, "arrays": arrays, "state": self.state.select(idx), "frame": self.frame}
+
+    def rear_trail_index(self) -> np.ndarray:
+        """(N, U - 1) the trail segment closest to each trailing unit's rear end in the current frame (where
+        ``offtracking`` was measured), on either path."""
+        if self.compiled:
+            return self.trail.hints[TRAIL_HINT_KEY].copy()
+        return np.stack([self.trail.hints[("rear", i)] for i in range(1, self.U)], 1) if self.U > 1 \
+            else np.zeros((self.N, 0), np.int64)
+
+    def row_owners(self) -> tuple:
+        """The objects whose array attributes (environment index first, directly or in a dict) hold per-environment
+        episode state, for ``snapshot_rows``: the task, its trail and its driver (a task with more adds them)."""
+        return (self, self.trail, self.driver)
 
     def restore_rows(self, snap: dict) -> None:
         """Environments ``snap["idx"]`` back to their state in ``snap`` (``snapshot_rows``), the others as they are;
@@ -587,11 +600,20 @@ class ArticTask:
                 unit_pts, None if prev is None else prev.unit_route_index.copy(), search)
         off = np.zeros((self.N, self.U - 1))
         trail_hd = np.zeros((self.N, self.U - 1))
+        turns = np.ones((self.N, self.U - 1))
+        trail_idx = np.zeros((self.N, self.U - 1), np.int64)
         for i in range(1, self.U):
-            left, heading, turn, _ = self.trail.tracked(("rear", i), geo["rear"][:, i], search)
+            left, heading, turn, idx = self.trail.tracked(("rear", i), geo["rear"][:, i], search)
             off[:, i - 1] = left * turn
             trail_hd[:, i - 1] = heading
+            turns[:, i - 1], trail_idx[:, i - 1] = turn, idx
         trail_hd = wrap_angle(trail_hd - st.yaw[:, 1:])
+        # rate of the off-tracking from the rear ends' velocities: the rear end (x_r on unit i, rigid) moves at
+        # (u_i, v_i + r_i x_r) in the unit's frame; its component along the trail's left normal at the closest
+        # point is d(left)/dt (the closest point slides along the trail), signed like the off-tracking
+        v_rear = st.vel[:, 1:, 1] + st.vel[:, 1:, 2] * p.unit_field("xr")[:, 1:]
+        off_rate = turns * (v_rear * np.cos(trail_hd) - st.vel[:, 1:, 0] * np.sin(trail_hd))
+        trail_kappa = self.trail.curvature(trail_idx) if self.U > 1 else np.zeros((self.N, 0))
         art = dyn.articulation(st)
         base = dict(
             state=st, reset=reset.copy(), geo=geo, preview=proj, front_s=proj.s - d.gains.preview_m,
@@ -601,7 +623,7 @@ class ArticTask:
             lateral_acceleration=st.acc[:, :, 1], tractor_acceleration=st.acc[:, 0, :],
             articulation=art, articulation_rate=st.vel[:, :-1, 2] - st.vel[:, 1:, 2],
             wheel_slip=st.tyre[..., dyn.T_SLIP].reshape(self.N, -1), trailer_steer=st.steer[:, self.trailer_steer_axles],
-            offtracking=off, trail_heading_error=trail_hd,
+            offtracking=off, offtracking_rate=off_rate, trail_heading_error=trail_hd, trail_curvature=trail_kappa,
             jackknife=(np.abs(np.degrees(art)) > self.cfg["jackknife_deg"]).any(axis=1) if self.C
             else np.zeros(self.N, bool),
             rollover=rollover_flags(st, p), ltr=ltr(st, p), driver_steer=d.command(st, proj))
@@ -642,7 +664,8 @@ class ArticTask:
             (lambda name, shape, dtype=float: np.empty(shape, dtype))
         C = self.C
         out.update(front_s=keep("front_s", N), heading_error=keep("heading_error", N),
-                   off=keep("offtracking", (N, U - 1)), trail_hd=keep("trail_heading_error", (N, U - 1)),
+                   off=keep("offtracking", (N, U - 1)), turn=np.ones((N, U - 1)),
+                   trail_hd=keep("trail_heading_error", (N, U - 1)), trail_k=keep("trail_curvature", (N, U - 1)),
                    art=keep("articulation", (N, C)), art_rate=keep("articulation_rate", (N, C)),
                    jack=keep("jackknife", N, bool), rollover=keep("rollover", (N, U), bool), ltr=keep("ltr", (N, U)))
         steer_heading, steer_arg = np.zeros(N), np.zeros(N)
@@ -651,16 +674,22 @@ class ArticTask:
         c_yaw, s_yaw = np.cos(st.yaw), np.sin(st.yaw)
         kernels.frame_core(
             rows, search, first_trail, grow, st.yaw, st.vel, st.tyre[..., dyn.T_FZQS], c_yaw, s_yaw, geo["cg"],
-            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading, rt.curvature,
-            rt.max_chord, tr.buf, tr.count, float(tr.ds), trail_hint, float(g.preview_m), d.window_back,
+            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading,
+            rt.curvature, rt.max_chord, tr.buf, tr.count, float(tr.ds), trail_hint, TRAIL_CURVATURE_HALF_WINDOW,
+            float(g.preview_m), d.window_back,
             d.window_ahead, float(g.lateral_gain), float(g.soft_speed), float(g.heading_gain), ul, 6, 14,
             float(self.cfg.get("jackknife_deg", np.inf)), look, look_front, out["p_s"], out["p_lat"], out["p_hd"],
             out["p_k"], out["p_idx"], out["front_s"], out["heading_error"], out["unit_lat"], out["unit_idx"],
-            out["off"], out["trail_hd"], out["art"], out["art_rate"], out["jack"], out["rollover"], out["ltr"],
-            steer_heading, steer_arg, curv)
+            out["off"], out["turn"], out["trail_hd"], out["trail_k"], out["art"], out["art_rate"], out["jack"],
+            out["rollover"], out["ltr"], steer_heading, steer_arg, curv)
         driver_steer = steer_heading + np.arctan(steer_arg)
+        # the off-tracking rate as build_frame writes it (numpy's cos and sin, whose SIMD results libm's may not match)
+        thd = out["trail_hd"]
+        v_rear = st.vel[:, 1:, 1] + st.vel[:, 1:, 2] * p.unit_field("xr")[:, 1:]
+        off_rate = out["turn"] * (v_rear * np.cos(thd) - st.vel[:, 1:, 0] * np.sin(thd))
         if partial:
             driver_steer = np.where(reset, driver_steer, prev.driver_steer)
+            off_rate = np.where(reset[:, None], off_rate, prev.offtracking_rate)
         proj = Projection(out["p_s"], out["p_lat"], out["p_hd"], out["p_k"], out["p_idx"])
         base = dict(
             reset=reset.copy(), geo=geo, preview=proj, front_s=out["front_s"], lane_error=proj.lateral,
@@ -670,7 +699,8 @@ class ArticTask:
             lateral_acceleration=st.acc[:, :, 1], tractor_acceleration=st.acc[:, 0, :],
             articulation=out["art"], articulation_rate=out["art_rate"],
             wheel_slip=st.tyre[..., dyn.T_SLIP].reshape(N, -1), trailer_steer=st.steer[:, self.trailer_steer_axles],
-            offtracking=out["off"], trail_heading_error=out["trail_hd"], jackknife=out["jack"],
+            offtracking=out["off"], offtracking_rate=off_rate, trail_heading_error=out["trail_hd"],
+            trail_curvature=out["trail_k"], jackknife=out["jack"],
             rollover=out["rollover"], ltr=out["ltr"], driver_steer=driver_steer)
         base["state"] = st
         if look.size:

@@ -11,8 +11,9 @@ env's loop those are out of cache after the dynamics step).
 
 Rules that keep the two paths bit-identical: the same floating-point operations in the same order (no
 ``fastmath``: no reassociation, no fused multiply-add), sums in index order, and no transcendental function
-whose numpy (SIMD) and libm results differ: ``np.arctan`` stays a numpy call on the batch (the kernels
-return its argument), while ``cos``, ``sin``, ``sqrt`` and ``hypot`` agree with numpy and are used here.
+whose numpy (SIMD) and libm results may differ: ``np.arctan``, ``np.cos`` and ``np.sin`` stay numpy calls on the
+batch (the kernels return their arguments, or take their results), while ``sqrt`` and ``hypot`` (correctly
+rounded) are used here.
 """
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from ..dynamics.common import wrap_angle_fast
-from ..metrics import trail_closest_row
+from ..metrics import trail_closest_row, trail_curvature_row
 from ..roads import _search_from
 
 DEG = 180.0 / math.pi  # np.degrees(x) is x * (180 / pi), bit for bit
@@ -134,16 +135,18 @@ def trail_append_row(buf, count, hints, n, x, y, ds):
 
 @njit(cache=True, error_model="numpy")
 def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg, rear, hitch, axle_xy, axle_unit,
-               rxy, rs, rhd, rk, lmax, buf, count, trail_ds, trail_hint, preview_m, back, ahead, lat_gain, soft,
-               heading_gain,
+               rxy, rs, rhd, rk, lmax, buf, count, trail_ds, trail_hint, trail_half, preview_m, back, ahead,
+               lat_gain, soft, heading_gain,
                unit_lane, ul_back, ul_ahead, jackknife_deg, look, look_from_front,
-               p_s, p_lat, p_hd, p_k, p_idx, front_s, heading_error, unit_lat, unit_idx, off, trail_hd, art, art_rate,
-               jack, rollover, ltr, steer_heading, steer_atan_arg, curv_ahead):
+               p_s, p_lat, p_hd, p_k, p_idx, front_s, heading_error, unit_lat, unit_idx, off, trail_turn, trail_hd,
+               trail_k, art, art_rate, jack, rollover, ltr, steer_heading, steer_atan_arg, curv_ahead):
     """The common frame quantities of environments ``rows`` (see ``ArticTask.build_frame``), written into the
     output arrays (the other rows are left as they are). ``search[n]``: a reset, every search over the whole
     route and trail; ``first_trail``: the trail has no tracked points yet (its first frame); ``grow``: the lead
     point joins the trail first. ``steer_heading`` and ``steer_atan_arg`` are the driver's heading term and the
-    argument of its arctan (the caller adds ``np.arctan`` of it). ``curv_ahead`` (N, len(look)): the route
+    argument of its arctan (the caller adds ``np.arctan`` of it). ``trail_turn`` and ``trail_k``: the turn direction
+    of the trail at each trailing unit's rear end (the caller computes the off-tracking rate from it with numpy's
+    cos and sin) and the trail's curvature at its closest chord (``PathHistory.curvature`` with ``trail_half``). ``curv_ahead`` (N, len(look)): the route
     curvature ``look`` ahead of the preview point (of the front axle with ``look_from_front``), as
     ``RouteBatch.curvature_at(s + look, preview index)`` gives it (a task's ``frame_curvature_ahead``). Route
     searches use ``closest_pruned`` with ``lmax`` (``RouteBatch.max_chord``); the next environments' route and
@@ -210,6 +213,8 @@ def frame_core(rows, search, first_trail, grow, yaw, vel, fzqs, c_yaw, s_yaw, cg
             trail_hint[n, i - 1] = bj
             off[n, i - 1] = left * turn
             trail_hd[n, i - 1] = wrap_angle_fast(hd - yaw[n, i])
+            trail_turn[n, i - 1] = turn
+            trail_k[n, i - 1] = trail_curvature_row(buf, n, count[n], bj, trail_half)
         # articulation, jack-knife
         jk = False
         for j in range(C):

@@ -21,12 +21,27 @@ default:
   clip_range: 0.2
   ent_coef: 0.0
   env_kwargs: {}
-ArticBrakeBend-v0: {}
+ArticBrakeBend-v0:
+  # 10M steps (24.5 min on a loaded machine) reached 91.4 % success; the rest of the 30-minute budget goes to steps
+  timesteps: 20000000
+  max_minutes: 28
 ArticTrailerSteer-v0:
+  # periodic evaluation succeeds in 97-100 % from 0.5M steps on (seed 0); off-tracking keeps falling to 5M
+  timesteps: 5000000
   eval_episodes: 32
-ArticSplitBrake-v0: {}
-ArticLaneChange-v0: {}
+  # the observation carries the path-following law's command: explore near it rather than at std 1
+  policy_kwargs: {log_std_init: -1.5}
+ArticSplitBrake-v0:
+  # evaluation success levels off by 3-4M steps (seed 0)
+  timesteps: 6000000
+ArticLaneChange-v0:
+  # periodic evaluation succeeds in every episode from 0.25M steps on (seed 0)
+  timesteps: 3000000
+  # at 88 km/h random trailer steering of std 1 (the default) folds the A-triple at once: explore from near unsteered
+  policy_kwargs: {log_std_init: -1.5}
 ArticReverse-v0:
+  # evaluation success levels off by 4-6M steps (seed 0)
+  timesteps: 6000000
   # docking takes 15-25 s (300-500 steps): a longer horizon than braking
   gamma: 0.995
   normalize: {gamma: 0.995}
