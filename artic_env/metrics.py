@@ -16,9 +16,11 @@ import numpy as np
 from numba import njit
 
 from .dynamics import T_FZQS, State, articulation
-from .dynamics.common import side_lifted, wrap_angle_jit
+from .dynamics.common import side_lifted, wrap_angle_fast
 from .dynamics.params import Params
 from .roads import closest_on_polyline
+
+TRAIL_CURVATURE_HALF_WINDOW = 4  # chords each side of the closest one in PathHistory.curvature (about 2 m)
 
 
 class PathHistory:
@@ -93,7 +95,7 @@ class PathHistory:
         self.hints[key] = out[3].copy()
         return out
 
-    def curvature(self, idx: np.ndarray, half_window: int = 4) -> np.ndarray:
+    def curvature(self, idx: np.ndarray, half_window: int = TRAIL_CURVATURE_HALF_WINDOW) -> np.ndarray:
         """Curvature (1/m, positive turning left) of the trail at segments ``idx`` (N, M) (e.g. ``closest``'s
         index): the heading change from chord idx - half_window to chord idx + half_window over the length of
         trail between the two chords' midpoints (about 2 m at ds = 0.25; exact on a circle up to the chords'
@@ -137,6 +139,26 @@ def _seg_heading(buf, n, k, count):
 
 
 @njit(cache=True, error_model="numpy")
+def trail_closest_row(buf, n, c, px, py, hint, back, ahead, full, look):
+    """``PathHistory.closest`` for environment ``n`` (its trail ``buf[n]`` of ``c`` points) and one point: signed
+    distance (left +), blended heading, turn direction and closest segment (the compiled frame calls it per
+    environment; ``_trail_closest`` loops it over the batch)."""
+    last = c - 2  # last valid segment
+    lo = 0 if full else min(max(hint - back, 0), max(last, 0))
+    hi = last if full else min(hint + ahead, last)
+    bj, bt, d2, sg = closest_on_polyline(buf, n, lo, hi + 1, px, py)
+    # heading blended between neighbouring chords so that it varies smoothly along the trail
+    hj = _seg_heading(buf, n, bj, c)
+    if bt < 0.5:
+        heading = hj + (bt - 0.5) * wrap_angle_fast(hj - _seg_heading(buf, n, bj - 1, c))
+    else:
+        heading = hj + (bt - 0.5) * wrap_angle_fast(_seg_heading(buf, n, bj + 1, c) - hj)
+    dh = wrap_angle_fast(_seg_heading(buf, n, bj + look, c) - _seg_heading(buf, n, bj - look, c))
+    turn = (1.0 if dh > 0 else -1.0) if abs(dh) > 1e-3 else 1.0
+    return sg * math.sqrt(d2), heading, turn, bj
+
+
+@njit(cache=True, error_model="numpy")
 def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
     N = buf.shape[0]
     left = np.empty(N)
@@ -144,22 +166,31 @@ def _trail_closest(buf, count, pts, hint, back, ahead, full, look):
     turn = np.empty(N)
     idx = np.empty(N, np.int64)
     for n in range(N):
-        last = count[n] - 2  # last valid segment
-        lo = 0 if full else min(max(hint[n] - back, 0), max(last, 0))
-        hi = last if full else min(hint[n] + ahead, last)
-        bj, bt, d2, sg = closest_on_polyline(buf, n, lo, hi + 1, pts[n, 0], pts[n, 1])
-        left[n] = sg * math.sqrt(d2)
-        # heading blended between neighbouring chords so that it varies smoothly along the trail
-        c = count[n]
-        hj = _seg_heading(buf, n, bj, c)
-        if bt < 0.5:
-            heading[n] = hj + (bt - 0.5) * wrap_angle_jit(hj - _seg_heading(buf, n, bj - 1, c))
-        else:
-            heading[n] = hj + (bt - 0.5) * wrap_angle_jit(_seg_heading(buf, n, bj + 1, c) - hj)
-        dh = wrap_angle_jit(_seg_heading(buf, n, bj + look, c) - _seg_heading(buf, n, bj - look, c))
-        turn[n] = (1.0 if dh > 0 else -1.0) if abs(dh) > 1e-3 else 1.0
-        idx[n] = bj
+        left[n], heading[n], turn[n], idx[n] = trail_closest_row(buf, n, count[n], pts[n, 0], pts[n, 1], hint[n], back,
+                                                                 ahead, full, look)
     return left, heading, turn, idx
+
+
+@njit(cache=True, error_model="numpy")
+def trail_curvature_row(buf, n, c, j, half):
+    """``PathHistory.curvature`` of environment ``n`` (its trail ``buf[n]`` of ``c`` points) at segment ``j`` (the
+    compiled frame calls it per environment; ``_trail_curvature`` loops it over the batch)."""
+    last = c - 2  # last valid chord
+    a = min(max(j - half, 0), max(last, 0))
+    b = min(max(j + half, 0), max(last, 0))
+    if b <= a:
+        return 0.0
+    turn = 0.0
+    length = 0.0
+    prev = _seg_heading(buf, n, a, c)
+    for k in range(a, b + 1):
+        ch = math.hypot(buf[n, k + 1, 0] - buf[n, k, 0], buf[n, k + 1, 1] - buf[n, k, 1])
+        length += 0.5 * ch if (k == a or k == b) else ch
+        if k > a:
+            h = _seg_heading(buf, n, k, c)
+            turn += wrap_angle_fast(h - prev)
+            prev = h
+    return turn / length if length > 0.0 else 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -167,22 +198,6 @@ def _trail_curvature(buf, count, idx, half):
     N, M = idx.shape
     out = np.zeros((N, M))
     for n in range(N):
-        last = count[n] - 2  # last valid chord
         for m in range(M):
-            a = min(max(idx[n, m] - half, 0), max(last, 0))
-            b = min(max(idx[n, m] + half, 0), max(last, 0))
-            if b <= a:
-                continue
-            turn = 0.0
-            length = 0.0
-            prev = _seg_heading(buf, n, a, count[n])
-            for k in range(a, b + 1):
-                c = math.hypot(buf[n, k + 1, 0] - buf[n, k, 0], buf[n, k + 1, 1] - buf[n, k, 1])
-                length += 0.5 * c if (k == a or k == b) else c
-                if k > a:
-                    h = _seg_heading(buf, n, k, count[n])
-                    turn += wrap_angle_jit(h - prev)
-                    prev = h
-            if length > 0.0:
-                out[n, m] = turn / length
+            out[n, m] = trail_curvature_row(buf, n, count[n], idx[n, m], half)
     return out

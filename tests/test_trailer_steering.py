@@ -259,8 +259,8 @@ def test_offtracking_rate_is_the_rate_of_the_offtracking(vehicle):
         f = task.frame
         off.append(f.offtracking.copy())
         rate.append(task.obs_value(task.observe(), "offtracking_rate"))
-        turn.append(np.stack([task.trail.closest(f.geo["rear"][:, i], task.trail.hints[("rear", i)])[2]
-                              for i in range(1, U)], 1))
+        hint = task.rear_trail_index()
+        turn.append(np.stack([task.trail.closest(f.geo["rear"][:, i], hint[:, i - 1])[2] for i in range(1, U)], 1))
     record()
     for k in range(1500):
         task.step(np.full((n, task.action_size), 0.6 * math.sin(0.01 * k)))

@@ -14,6 +14,7 @@ from its own degrees of freedom, plus heights, pitch and the full body velocitie
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -61,21 +62,37 @@ class State:
     acc: np.ndarray  # (N, U, 2) CG acceleration (a_x, a_y) in the body frame, m/s^2
     contact: np.ndarray  # (N, C) contact yaw moment on the leading unit of each coupling (last substep), N m
 
+    @classmethod
+    def _names(cls) -> tuple[str, ...]:
+        """The field names, in order (cached per class: ``copy`` runs every step)."""
+        names = cls.__dict__.get("_field_names")
+        if names is None:
+            names = tuple(f.name for f in fields(cls))
+            setattr(cls, "_field_names", names)
+        return names
+
     def copy(self) -> "State":
-        return type(self)(*(getattr(self, f.name).copy() for f in fields(self)))
+        return type(self)(*(getattr(self, k).copy() for k in self._names()))
 
     @property
     def n_envs(self) -> int:
         return self.t.shape[0]
 
     def select(self, idx) -> "State":
-        return type(self)(*(getattr(self, f.name)[idx].copy() for f in fields(self)))
+        return type(self)(*(getattr(self, k)[idx].copy() for k in self._names()))
 
     def assign(self, i, other: "State", j=0) -> None:
         if type(other) is not type(self):
             raise TypeError(f"assign: a {type(other).__name__} into a {type(self).__name__} (different models)")
-        for f in fields(self):
-            getattr(self, f.name)[i] = getattr(other, f.name)[j]
+        for k in self._names():
+            getattr(self, k)[i] = getattr(other, k)[j]
+
+    def assign_rows(self, idx, other: "State") -> None:
+        """Environments ``idx`` (indices) set to ``other``'s rows 0, 1, ... (one per index)."""
+        if type(other) is not type(self):
+            raise TypeError(f"assign: a {type(other).__name__} into a {type(self).__name__} (different models)")
+        for k in self._names():
+            getattr(self, k)[idx] = getattr(other, k)
 
 
 @dataclass
@@ -207,35 +224,71 @@ def check_inputs(inputs: Inputs, params: Params) -> None:
             raise ValueError(f"inputs.{name} is not finite in environment {idx[0]} (index {tuple(idx[1:])})")
 
 
+THREADS_ENV = "ARTIC_THREADS"
+
+
+def resolve_threads(threads=None, where: str = "threads") -> int:
+    """The number of threads the kernel steps on: ``threads`` if given, else the ``ARTIC_THREADS`` environment
+    variable, else 1 (one thread: the default). ValueError for anything but a whole number >= 1."""
+    src = "threads"
+    if threads is None:
+        threads, src = os.environ.get(THREADS_ENV, "1"), f"the {THREADS_ENV} environment variable"
+    try:
+        n = int(threads)
+        ok = not isinstance(threads, bool) and float(threads) == n and n >= 1
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise ValueError(f"{where}: {src} must be a whole number >= 1 (threads the dynamics kernel steps on), "
+                         f"got {threads!r}")
+    return n
+
+
+def _parallel_args(threads: int, n_envs: int) -> tuple:
+    """() for the one-thread kernel, else (chunks,) for the parallel one, numba's thread count set (at most its
+    NUMBA_NUM_THREADS, the machine's cores unless set otherwise)."""
+    if threads <= 1 or n_envs < 2:
+        return ()
+    import numba
+    t = min(int(threads), numba.config.NUMBA_NUM_THREADS)
+    if t <= 1:
+        return ()
+    numba.set_num_threads(t)
+    return (min(n_envs, 4 * t),)  # a few blocks per thread evens out the work
+
+
 def step(state: State, inputs: Inputs, params: Params, dt: float = DEFAULT_DT,
-         substeps: int = DEFAULT_SUBSTEPS) -> State:
-    """Advance all environments by ``dt`` (pure: the input state is not modified).
+         substeps: int = DEFAULT_SUBSTEPS, threads: int = 1) -> State:
+    """Advance all environments by ``dt`` (pure: the input state is not modified). ``threads`` > 1 runs the
+    environments on that many threads (numba's parallel kernel; the same numbers, environment by environment).
 
     Raises :class:`NonFiniteStateError` naming the first environment whose state is not finite."""
     check_inputs(inputs, params)
     s = state.copy()
+    par = _parallel_args(threads, state.n_envs)
     if params.model == "spatial":
         if not isinstance(s, SpatialState):
             raise TypeError("the spatial model steps a SpatialState: make it with initial_state(params)")
-        spatial.step_kernel(s.xyz, s.euler, s.w6, s.omega, s.steer, s.fz, s.tyre, s.hitch3, s.drift, s.acc, s.contact,
+        (spatial.step_kernel_parallel if par else spatial.step_kernel)(s.xyz, s.euler, s.w6, s.omega, s.steer, s.fz, s.tyre, s.hitch3, s.drift, s.acc, s.contact,
                             s.t,
                             np.ascontiguousarray(inputs.steer, dtype=float),
                             np.ascontiguousarray(inputs.drive, dtype=float),
                             np.ascontiguousarray(inputs.brake, dtype=float),
                             params.unit, params.axle, params.coup, params.mu, params.misc, params.sunit,
                             params.siinv, params.swheel, params.axle_unit, params.tyre_model, float(dt),
-                            int(substeps))
+                            int(substeps), *par)
         spatial.planar_outputs(s.xyz, s.euler, s.w6, s.hitch3, s.pos, s.yaw, s.roll, s.vel, s.hitch)
         _update_lift(s, params.axle_unit, float(dt))
         check_finite(s, state)
         return s
     if isinstance(s, SpatialState):
         raise TypeError("a SpatialState needs parameters built with model='spatial'")
-    yawroll.step_kernel(s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.contact, s.t,
-                        np.ascontiguousarray(inputs.steer, dtype=float), np.ascontiguousarray(inputs.drive, dtype=float),
-                        np.ascontiguousarray(inputs.brake, dtype=float),
-                        params.unit, params.axle, params.coup, params.mu, params.misc, params.uminv, params.usup,
-                        params.axle_unit, params.front_coupling_vert, params.tyre_model, float(dt), int(substeps))
+    (yawroll.step_kernel_parallel if par else yawroll.step_kernel)(
+        s.pos, s.yaw, s.roll, s.vel, s.omega, s.steer, s.fz, s.tyre, s.hitch, s.acc, s.contact, s.t,
+        np.ascontiguousarray(inputs.steer, dtype=float), np.ascontiguousarray(inputs.drive, dtype=float),
+        np.ascontiguousarray(inputs.brake, dtype=float),
+        params.unit, params.axle, params.coup, params.mu, params.misc, params.uminv, params.usup,
+        params.axle_unit, params.front_coupling_vert, params.tyre_model, float(dt), int(substeps), *par)
     check_finite(s, state)
     return s
 

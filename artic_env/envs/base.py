@@ -21,6 +21,14 @@ quantities (``frame_cls`` and ``frame_fields``), the observation as named blocks
 in ``configs/envs/<ENV_ID>.yaml``, each beside its domain; keyword arguments of ``gymnasium.make`` override
 them, each checked against its domain (ValueError naming it, its value and the domain), and an unknown
 keyword raises TypeError naming it.
+
+Two paths compute the same numbers, bit for bit (``tests/test_compiled.py``): with ``compiled=True`` (the
+default) the frame is built by one kernel pass over the environments (:mod:`.kernels`; at a partial reset over
+the reset rows only), observations are gathered into one array, and a task's compiled twins
+(``frame_fields_compiled``, ``apply_action_compiled``, ``evaluate_compiled``) replace its numpy hooks where it
+defines them; ``compiled=False`` runs the numpy definitions here and in each env module, the reference.
+``threads`` (default: the ``ARTIC_THREADS`` environment variable, else 1) is the number of threads the
+dynamics kernel steps on.
 """
 from __future__ import annotations
 
@@ -35,10 +43,11 @@ import yaml
 from .. import dynamics as dyn
 from ..control.driver import Driver, DriverGains
 from ..dynamics.common import wrap_angle
-from ..dynamics.params import Params, build_params
-from ..metrics import PathHistory, ltr, rollover_flags
-from ..roads import Route, RouteBatch
+from ..dynamics.params import M_CAMBER, M_GRADE, Params, build_params, check_mu
+from ..metrics import TRAIL_CURVATURE_HALF_WINDOW, PathHistory, ltr, rollover_flags
+from ..roads import Projection, Route, RouteBatch
 from ..vehicles import CONFIG_DIR, Vehicle, load_vehicle
+from . import kernels
 from .frame import Frame, ObsBlock, block_size
 
 ENV_CONFIG_DIR = CONFIG_DIR / "envs"
@@ -46,6 +55,8 @@ ENV_CONFIG_DIR = CONFIG_DIR / "envs"
 # ArticBrakeBend-v0's road exit without a unit rotating away (appended, so the older codes keep their values)
 FAILURES = ("none", "jackknife", "trailer_swing", "left_lane", "rollover", "plough_out")
 FAILURE_NAMES = np.array(FAILURES, dtype=object)  # FAILURE_NAMES[codes]: the names of failure codes
+# the compiled frame's key in PathHistory.hints: (N, U - 1) trail indices of the trailing units' rear ends
+TRAIL_HINT_KEY = ("rear", "compiled")
 
 
 # -- arguments: defaults and their domains (configs/envs/<ENV_ID>.yaml) -------------------------------
@@ -233,21 +244,28 @@ class ArticTask:
     frame_unit_lane_errors: bool = False
     # the observation, block by block (sizes in the dimensions of ``dims``)
     observation_blocks: tuple[ObsBlock, ...] = ()
+    # the frame's ``curvature_ahead`` field: route curvature these distances (m) ahead of the driver's preview
+    # point, or of the front axle (True); the compiled frame computes it with the projection (None: no field)
+    frame_curvature_ahead: tuple[tuple[float, ...], bool] | None = None
 
     def __init__(self, num_envs: int = 1, vehicle: str | Vehicle | None = None, model: str = "yaw-roll",
-                 **kwargs):
+                 compiled: bool = True, threads: int | None = None, **kwargs):
         config = load_env_config(self.env_id)
         cfg = dict(config["params"])
         for k, v in kwargs.items():
             if k not in cfg:
-                raise TypeError(f"{self.env_id}: unknown keyword argument {k!r}; known: vehicle, model, "
-                                f"render_mode, {', '.join(sorted(cfg))}")
+                raise TypeError(f"{self.env_id}: unknown keyword argument {k!r}; known: vehicle, model, compiled, "
+                                f"threads, render_mode, {', '.join(sorted(cfg))}")
             cfg[k] = _check_value(self.env_id, k, v, cfg[k], config["domains"].get(k))
         check_constraints(self.env_id, cfg, config["constraints"])
         if model not in dyn.MODELS:
             raise ValueError(f"{self.env_id}: model {model!r} is not available (built: {', '.join(dyn.MODELS)})")
         if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"{self.env_id}: num_envs must be a positive integer, got {num_envs!r}")
+        if not isinstance(compiled, (bool, np.bool_)):
+            raise ValueError(f"{self.env_id}: compiled must be true or false, got {compiled!r}")
+        self.compiled = bool(compiled)
+        self.threads = dyn.resolve_threads(threads, self.env_id)
         self.cfg = cfg
         self.model = model
         self.vehicle = load_vehicle(vehicle if vehicle is not None else cfg["vehicle"])
@@ -285,12 +303,19 @@ class ArticTask:
         self.max_off = np.zeros((self.N, self.U - 1))
         self.frame: Frame | None = None  # built by the first reset
         self.last_info: dict = {}
+        self._all_rows = np.arange(self.N)
+        ahead = self.frame_curvature_ahead
+        self._look_ahead = (np.zeros(0), False) if ahead is None else (np.asarray(ahead[0], float), bool(ahead[1]))
         self.setup()
+        self.setup_compiled()
         self._layout = self._observation_layout()
 
     # -- hooks for the environment modules -----------------------------------------------------
     def setup(self) -> None:
         """Allocate task-specific arrays (called at the end of __init__)."""
+
+    def setup_compiled(self) -> None:
+        """Arrays the task's compiled twins need (called after ``setup``)."""
 
     def default_route(self) -> Route:
         raise NotImplementedError
@@ -333,15 +358,24 @@ class ArticTask:
         for i, s in enumerate(seeds):
             self.rngs[i] = np.random.default_rng(s)
 
-    def variant_params(self, load: float, mu: np.ndarray, grade: float = 0.0, camber: float = 0.0) -> Params:
-        """Single-environment parameters for a load fraction (cached per load) and friction."""
+    def build_variant(self, load: float) -> Params:
+        """Single-environment parameters of the vehicle at load fraction ``load`` (built once per load: see
+        ``variant_base``)."""
+        return build_params(self.vehicle.with_load(load), 1, model=self.model)
+
+    def variant_base(self, load: float) -> Params:
+        """``build_variant`` of the load fraction rounded to 0.001, cached."""
         key = round(float(load), 3)
         base = self._variants.get(key)
         if base is None:
-            base = build_params(self.vehicle.with_load(key), 1, model=self.model)
-            self._variants[key] = base
-        p = base.with_mu(np.broadcast_to(mu, (1, self.A, 2)))
-        return p.with_road(grade, camber)
+            base = self._variants[key] = self.build_variant(key)
+        return base
+
+    def variant_params(self, load: float, mu: np.ndarray, grade: float = 0.0, camber: float = 0.0) -> Params:
+        """Single-environment parameters for a load fraction (cached per load), friction and road."""
+        p = self.variant_base(load).with_mu(np.broadcast_to(mu, (1, self.A, 2)))
+        p.misc[:, M_GRADE], p.misc[:, M_CAMBER] = grade, camber  # (with_road's writes, into with_mu's own copy)
+        return p
 
     def reset_envs(self, idx) -> None:
         """Start new episodes in the environments ``idx`` (each from its own generator)."""
@@ -352,6 +386,29 @@ class ArticTask:
         mask[idx] = True
         # the frames keep the state they describe: write the new episodes into a copy
         self.state = self.state.copy()
+        if self.compiled:
+            self._sample_episodes(idx)
+        else:
+            self._sample_episodes_numpy(idx)
+        self.on_reset(idx)
+        self.driver.mass = self.params.total_mass()
+        self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
+        geo = dyn.geometry(self.state, self.params)
+        self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
+        self.steps[idx] = 0
+        self.max_art[idx] = 0.0
+        self.max_off[idx] = 0.0
+        if self.frame is None or mask.all() or self.compiled:  # (the compiled frame computes only the rows reset)
+            self.frame = self.build_frame(mask, geo)
+        else:  # the other environments keep their frame (and the trail's search hints)
+            saved = {k: v.copy() for k, v in self.trail.hints.items()}
+            new = self.build_frame(mask, geo)
+            for k, v in saved.items():
+                self.trail.hints[k][~mask] = v[~mask]
+            self.frame = self.frame.merge(new, mask)
+
+    def _sample_episodes_numpy(self, idx) -> None:
+        """Each environment of ``idx``: its episode, route, parameters and start state (the reference)."""
         for i in idx:
             ep = self.sample_episode(self.rngs[i])
             for k, v in ep.items():
@@ -370,22 +427,77 @@ class ArticTask:
             start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
             si = dyn.initial_state(pi, speed=float(ep["speed"]), yaw=float(h0), x=start[0], y=start[1])
             self.state.assign(int(i), si)
-        self.on_reset(idx)
-        self.driver.mass = self.params.total_mass()
-        self.driver.static_fz = dyn.static_loads(self.params) if idx.size == self.N else self._update_static(idx)
-        geo = dyn.geometry(self.state, self.params)
-        self.trail.reset(self._lead_point(geo), self.state.yaw[:, 0], mask=mask)
-        self.steps[idx] = 0
-        self.max_art[idx] = 0.0
-        self.max_off[idx] = 0.0
-        if self.frame is None or mask.all():
-            self.frame = self.build_frame(mask, geo)
-        else:  # the other environments keep their frame (and the trail's search hints)
-            saved = {k: v.copy() for k, v in self.trail.hints.items()}
-            new = self.build_frame(mask, geo)
-            for k, v in saved.items():
-                self.trail.hints[k][~mask] = v[~mask]
-            self.frame = self.frame.merge(new, mask)
+
+    def _sample_episodes(self, idx) -> None:
+        """``_sample_episodes_numpy`` with the start states of all of ``idx`` from one ``initial_state`` call (the
+        same numbers: it computes every environment's row on its own)."""
+        starts = np.empty((len(idx), 4))
+        for j, i in enumerate(idx):
+            ep = self.sample_episode(self.rngs[i])
+            for k, v in ep.items():
+                if k not in self.ep:
+                    self.ep[k] = np.zeros((self.N,) + np.shape(v), dtype=np.asarray(v).dtype)
+                self.ep[k][i] = v
+            route = self.make_route(ep)
+            self.routes.set(int(i), route)
+            mu = np.full((self.A, 2), float(ep["mu"]))
+            if "mu_right" in ep:
+                mu[:, 1] = float(ep["mu_right"])
+            # variant_params' row written in place: the load's parameters, then friction and road
+            base = self.variant_base(ep.get("load", 1.0))
+            self.params.assign(int(i), base)
+            self.params.mu[i] = mu
+            check_mu(self.params.mu[i])
+            self.params.misc[i, M_GRADE], self.params.misc[i, M_CAMBER] = ep.get("grade", 0.0), ep.get("camber", 0.0)
+            xy0, h0, _ = route.at(0.0)
+            x_front = base.axle_field("x")[0, 0]
+            start = xy0 - x_front * np.array([math.cos(h0), math.sin(h0)])
+            starts[j] = float(ep["speed"]), float(h0), start[0], start[1]
+        si = dyn.initial_state(self.params.take(idx), speed=starts[:, 0], yaw=starts[:, 1], x=starts[:, 2],
+                               y=starts[:, 3])
+        self.state.assign_rows(idx, si)
+
+    def snapshot_rows(self, idx) -> dict:
+        """The per-environment state of environments ``idx`` (their rows of every array attribute with the
+        environment index first, of the episode parameters, the trail and the state, and the frame), for
+        ``restore_rows``: the native vector env's NEXT_STEP resets environments before a step that must leave them
+        at their reset, without sampling their episodes twice."""
+        idx = np.asarray(idx, dtype=np.int64)
+        arrays = []
+        for owner in self.row_owners():
+            for k, v in vars(owner).items():
+                if isinstance(v, np.ndarray) and v.ndim and v.shape[0] == self.N:
+                    arrays.append((owner, k, None, v[idx].copy()))
+                elif isinstance(v, dict):
+                    for kk, vv in v.items():
+                        if isinstance(vv, np.ndarray) and vv.ndim and vv.shape[0] == self.N:
+                            arrays.append((owner, k, kk, vv[idx].copy()))
+        return {"idx": idx, "arrays": arrays, "state": self.state.select(idx), "frame": self.frame}
+
+    def rear_trail_index(self) -> np.ndarray:
+        """(N, U - 1) the trail segment closest to each trailing unit's rear end in the current frame (where
+        ``offtracking`` was measured), on either path."""
+        if self.compiled:
+            return self.trail.hints[TRAIL_HINT_KEY].copy()
+        return np.stack([self.trail.hints[("rear", i)] for i in range(1, self.U)], 1) if self.U > 1 \
+            else np.zeros((self.N, 0), np.int64)
+
+    def row_owners(self) -> tuple:
+        """The objects whose array attributes (environment index first, directly or in a dict) hold per-environment
+        episode state, for ``snapshot_rows``: the task, its trail and its driver (a task with more adds them)."""
+        return (self, self.trail, self.driver)
+
+    def restore_rows(self, snap: dict) -> None:
+        """Environments ``snap["idx"]`` back to their state in ``snap`` (``snapshot_rows``), the others as they are;
+        the frame's rows of those environments are the snapshot frame's."""
+        idx = snap["idx"]
+        for owner, k, kk, rows in snap["arrays"]:
+            arr = getattr(owner, k) if kk is None else getattr(owner, k).get(kk)
+            if arr is not None:
+                arr[idx] = rows
+        for j, i in enumerate(idx):  # (the state is the step's new one, referenced only by its frame)
+            self.state.assign(int(i), snap["state"], j)
+        self.frame = self.frame.merge_rows(snap["frame"], idx, self.state)
 
     def _update_static(self, idx) -> np.ndarray:
         fz = self.driver.static_fz.copy()
@@ -424,18 +536,38 @@ class ArticTask:
     def step(self, action):
         a = self.check_action(action)
         prev = self.frame
-        inputs = self.apply_action(a)
-        self.state = dyn.step(self.state, inputs, self.params, self.dt, self.substeps)
+        fast = self.compiled
+        inputs = self.apply_action_compiled(a) if fast and self.has_compiled("apply_action_compiled") \
+            else self.apply_action(a)
+        self.state = dyn.step(self.state, inputs, self.params, self.dt, self.substeps, threads=self.threads)
         self.steps += 1
         self.frame = frame = self.build_frame()
-        self.max_art = np.maximum(self.max_art, np.abs(np.degrees(frame.articulation)))
-        self.max_off = np.maximum(self.max_off, np.abs(frame.offtracking))
-        info = self.common_info(frame)
-        reward, terminated, success = self.evaluate(prev, frame, info)
+        if fast:
+            info = self._common_info_compiled(frame)
+        else:
+            self.max_art = np.maximum(self.max_art, np.abs(np.degrees(frame.articulation)))
+            self.max_off = np.maximum(self.max_off, np.abs(frame.offtracking))
+            info = self.common_info(frame)
+        if fast and self.has_compiled("evaluate_compiled"):
+            reward, terminated, success = self.evaluate_compiled(prev, frame, info)
+        else:
+            reward, terminated, success = self.evaluate(prev, frame, info)
         truncated = (self.steps >= self.max_steps) & ~terminated
         info["is_success"] = success
         self.last_info = info
         return self.observe(), reward.astype(np.float64), terminated, truncated, info
+
+    # -- the compiled path ---------------------------------------------------------------------
+    # A task may define compiled twins of its numpy hooks (same numbers, bit for bit; used when ``compiled``):
+    # ``apply_action_compiled(a)``, ``evaluate_compiled(prev, frame, info)`` and
+    # ``frame_fields_compiled(base, prev, reset, rows, partial)`` (the task's frame fields of environments
+    # ``rows`` only; with ``partial`` the other rows keep the previous frame's values).
+    def has_compiled(self, name: str) -> bool:
+        return getattr(type(self), name, None) is not None
+
+    apply_action_compiled = None
+    evaluate_compiled = None
+    frame_fields_compiled = None
 
     # -- the frame -----------------------------------------------------------------------------
     def build_frame(self, reset: np.ndarray | None = None, geo: dict | None = None,
@@ -443,7 +575,10 @@ class ArticTask:
         """The frame of the current state. After a step (``reset`` None) the lead point's trail grows first
         (unless ``grow_trail`` is false: a caller that keeps the trail itself) and every search starts from
         the last frame's hints; at a reset the environments in ``reset`` are searched on their whole route
-        and trail."""
+        and trail (with ``compiled``, only those rows are computed and the others keep the last frame's
+        values; the numpy reference below computes every row, and ``reset_envs`` merges)."""
+        if self.compiled:
+            return self._build_frame_compiled(reset, geo, grow_trail)
         st, p = self.state, self.params
         prev = self.frame
         geo = dyn.geometry(st, p) if geo is None else geo
@@ -494,6 +629,106 @@ class ArticTask:
             rollover=rollover_flags(st, p), ltr=ltr(st, p), driver_steer=d.command(st, proj))
         base.update(self.frame_fields(base, prev, reset))
         return self.frame_cls.make(**base)
+
+    def _build_frame_compiled(self, reset, geo, grow_trail) -> Frame:
+        """``build_frame`` by the kernels of :mod:`.kernels`: one pass over the rows that change."""
+        st, p, N, U = self.state, self.params, self.N, self.U
+        prev = self.frame
+        geo = dyn.geometry(st, p) if geo is None else geo
+        grow = reset is None and grow_trail
+        if reset is None:
+            reset = np.zeros(N, bool)
+        partial = prev is not None and reset.any() and not reset.all()
+        search = reset if prev is not None else np.ones(N, bool)
+        rows = np.flatnonzero(reset) if partial else self._all_rows
+        d, g, tr, rt = self.driver, self.driver.gains, self.trail, self.routes
+        # the trail indices tracked for the trailing units' rear ends live with the trail (its append shifts them)
+        trail_hint = tr.hints.get(TRAIL_HINT_KEY)
+        first_trail = trail_hint is None
+        if first_trail:
+            trail_hint = tr.hints[TRAIL_HINT_KEY] = np.zeros((N, U - 1), np.int64)
+        ul = self.frame_unit_lane_errors
+        if prev is None:
+            out = dict(p_s=np.empty(N), p_lat=np.empty(N), p_hd=np.empty(N), p_k=np.empty(N),
+                       p_idx=np.zeros(N, np.int64), unit_lat=np.empty((N, 2 * U if ul else 0)),
+                       unit_idx=np.zeros((N, 2 * U if ul else 0), np.int64))
+        else:  # the hints (and, for a partial reset, every row not reset) from the last frame
+            pv = prev.preview
+            out = dict(p_s=pv.s.copy() if partial else np.empty(N), p_lat=pv.lateral.copy() if partial else np.empty(N),
+                       p_hd=pv.heading.copy() if partial else np.empty(N),
+                       p_k=pv.curvature.copy() if partial else np.empty(N), p_idx=pv.index.copy(),
+                       unit_lat=(prev.unit_lane_error.copy() if partial else np.empty((N, 2 * U))) if ul
+                       else np.empty((N, 0)),
+                       unit_idx=prev.unit_route_index.copy() if ul else np.zeros((N, 0), np.int64))
+        keep = (lambda name, shape, dtype=float: getattr(prev, name).copy()) if partial else \
+            (lambda name, shape, dtype=float: np.empty(shape, dtype))
+        C = self.C
+        out.update(front_s=keep("front_s", N), heading_error=keep("heading_error", N),
+                   off=keep("offtracking", (N, U - 1)), turn=np.ones((N, U - 1)),
+                   trail_hd=keep("trail_heading_error", (N, U - 1)), trail_k=keep("trail_curvature", (N, U - 1)),
+                   art=keep("articulation", (N, C)), art_rate=keep("articulation_rate", (N, C)),
+                   jack=keep("jackknife", N, bool), rollover=keep("rollover", (N, U), bool), ltr=keep("ltr", (N, U)))
+        steer_heading, steer_arg = np.zeros(N), np.zeros(N)
+        look, look_front = self._look_ahead
+        curv = (prev.curvature_ahead.copy() if partial else np.empty((N, look.size))) if look.size else np.empty((N, 0))
+        c_yaw, s_yaw = np.cos(st.yaw), np.sin(st.yaw)
+        kernels.frame_core(
+            rows, search, first_trail, grow, st.yaw, st.vel, st.tyre[..., dyn.T_FZQS], c_yaw, s_yaw, geo["cg"],
+            geo["rear"], geo["hitch"], geo["axle"], p.axle_unit, rt.xy, rt.s, rt.heading,
+            rt.curvature, rt.max_chord, tr.buf, tr.count, float(tr.ds), trail_hint, TRAIL_CURVATURE_HALF_WINDOW,
+            float(g.preview_m), d.window_back,
+            d.window_ahead, float(g.lateral_gain), float(g.soft_speed), float(g.heading_gain), ul, 6, 14,
+            float(self.cfg.get("jackknife_deg", np.inf)), look, look_front, out["p_s"], out["p_lat"], out["p_hd"],
+            out["p_k"], out["p_idx"], out["front_s"], out["heading_error"], out["unit_lat"], out["unit_idx"],
+            out["off"], out["turn"], out["trail_hd"], out["trail_k"], out["art"], out["art_rate"], out["jack"],
+            out["rollover"], out["ltr"], steer_heading, steer_arg, curv)
+        driver_steer = steer_heading + np.arctan(steer_arg)
+        # the off-tracking rate as build_frame writes it (numpy's cos and sin, whose SIMD results libm's may not match)
+        thd = out["trail_hd"]
+        v_rear = st.vel[:, 1:, 1] + st.vel[:, 1:, 2] * p.unit_field("xr")[:, 1:]
+        off_rate = out["turn"] * (v_rear * np.cos(thd) - st.vel[:, 1:, 0] * np.sin(thd))
+        if partial:
+            driver_steer = np.where(reset, driver_steer, prev.driver_steer)
+            off_rate = np.where(reset[:, None], off_rate, prev.offtracking_rate)
+        proj = Projection(out["p_s"], out["p_lat"], out["p_hd"], out["p_k"], out["p_idx"])
+        base = dict(
+            reset=reset.copy(), geo=geo, preview=proj, front_s=out["front_s"], lane_error=proj.lateral,
+            heading_error=out["heading_error"], unit_lane_error=out["unit_lat"] if ul else None,
+            unit_route_index=out["unit_idx"] if ul else None,
+            speed=st.vel[:, 0, 0], lateral_speed=st.vel[:, 0, 1], yaw_rate=st.vel[:, :, 2],
+            lateral_acceleration=st.acc[:, :, 1], tractor_acceleration=st.acc[:, 0, :],
+            articulation=out["art"], articulation_rate=out["art_rate"],
+            wheel_slip=st.tyre[..., dyn.T_SLIP].reshape(N, -1), trailer_steer=st.steer[:, self.trailer_steer_axles],
+            offtracking=out["off"], offtracking_rate=off_rate, trail_heading_error=out["trail_hd"],
+            trail_curvature=out["trail_k"], jackknife=out["jack"],
+            rollover=out["rollover"], ltr=out["ltr"], driver_steer=driver_steer)
+        base["state"] = st
+        if look.size:
+            base["curvature_ahead"] = curv
+        if self.has_compiled("frame_fields_compiled"):
+            own = self.frame_fields_compiled(base, prev, reset, rows, partial)
+            fields = {}
+        else:
+            own = {}
+            base.pop("curvature_ahead", None)  # (frame_fields computes it, with numpy)
+            fields = self.frame_fields(base, prev, reset)
+            if partial:  # numpy frame fields of every row: the rows not reset keep the last frame's
+                fields = {k: np.where(reset.reshape((-1,) + (1,) * (np.ndim(v) - 1)), v, getattr(prev, k))
+                          for k, v in fields.items()}
+        del base["state"]
+        return self.frame_cls.make_owned({**base, **own}, state=st, **fields)
+
+    def _common_info_compiled(self, frame: Frame) -> dict:
+        """``common_info`` (and the running maxima of the step) in one kernel pass."""
+        N, C, U = self.N, self.C, self.U
+        art_deg, rollover_any = np.empty((N, C)), np.empty(N, bool)
+        max_art, max_off, speed_kmh = np.zeros(N), np.zeros(N), np.empty(N)
+        kernels.common_info(frame.articulation, frame.offtracking, frame.rollover, frame.speed, self.max_art,
+                            self.max_off, art_deg, rollover_any, max_art, max_off, speed_kmh)
+        return {
+            "articulation_deg": art_deg, "offtracking_m": frame.offtracking.copy(), "jackknife": frame.jackknife.copy(),
+            "rollover": rollover_any, "lane_error_m": frame.lane_error.copy(), "speed_kmh": speed_kmh,
+            "ltr": frame.ltr.copy(), "max_articulation_deg": max_art, "max_offtracking_m": max_off}
 
     @property
     def geo(self) -> dict:
@@ -551,6 +786,10 @@ class ArticTask:
         self._layout = out
         for b, sl in out:
             self._scale(b, sl)
+        # the gather plan of the compiled path: (block, slice, entries, multiplier or None, fixed divisor or None)
+        attr_scaled = [b for b, _ in out if b.gain is None and isinstance(b.scale, str) and b.scale not in self.cfg]
+        self._plan = [(b, sl, sl.stop - sl.start, b.gain, None if b in attr_scaled or b.gain is not None
+                       else self._scale(b, sl)) for b, sl in out]
         return out
 
     def _scale(self, b: ObsBlock, sl: slice) -> np.ndarray | float:
@@ -606,9 +845,37 @@ class ArticTask:
                 return v / b.gain if b.gain is not None else v * self._scale(b, sl)
         raise KeyError(f"{self.env_id}: no observation block {name!r}; blocks: {list(self.obs_slices)}")
 
-    def observe(self, frame: Frame | None = None) -> np.ndarray:
-        """The observation (N, n) of ``frame`` (default: the current one), block by block."""
+    def observe(self, frame: Frame | None = None, rows: np.ndarray | None = None) -> np.ndarray:
+        """The observation (N, n) of ``frame`` (default: the current one), block by block; with ``rows``
+        (environment indices) only theirs, (len(rows), n)."""
         f = self.frame if frame is None else frame
+        if rows is not None and not self.compiled:
+            return self.observe(f)[rows]
+        if self.compiled:  # the same operations, written into one array (no per-block temporaries)
+            N = self.N if rows is None else len(rows)
+            obs = np.empty((N, self.observation_size))
+            for b, sl, n, gain, div in self._plan:
+                raw = getattr(f, b.source)
+                if b.index is not None:
+                    raw = raw[..., b.index]
+                if rows is not None:
+                    raw = raw[rows]
+                if raw.ndim != 2:
+                    raw = raw.reshape(N, -1)
+                if raw.shape[1] != n:
+                    raise ValueError(f"{self.env_id}: observation block {b.name!r} declares {n} entries (size "
+                                     f"{b.size!r}) but frame field {b.source!r} has {raw.shape[1]}")
+                dst = obs[:, sl]
+                if gain is not None:
+                    np.multiply(raw, gain, out=dst)
+                else:
+                    d = self._scale(b, sl) if div is None else div
+                    if rows is not None and isinstance(d, np.ndarray) and d.ndim == 2:
+                        d = d[rows]  # (per-environment scales)
+                    np.divide(raw, d, out=dst)
+                if b.clip is not None:
+                    np.clip(dst, -b.clip, b.clip, out=dst)
+            return obs
         parts = []
         for b, sl in self._layout:
             raw = getattr(f, b.source)

@@ -118,6 +118,7 @@ class TrailerSteerTask(ArticTask):
     route_capacity = 2000
     requires_steerable_trailer_axles = True
     episode_metrics = ("route_progress",)
+    frame_curvature_ahead = (tuple(CURVATURE_AHEAD_M), True)  # ahead of the front axle
     frame_cls = TrailerSteerFrame
     observation_blocks = (
         ObsBlock("speed", "1", "speed", 5.0, "m/s", "tractor speed"),
@@ -220,6 +221,22 @@ class TrailerSteerTask(ArticTask):
                     if k in now and now[k].shape == v.shape:
                         now[k][keep] = v[keep]
         return cmd
+
+    def row_owners(self):
+        return super().row_owners() + (() if self.law is None else (self.law,))  # (its per-environment memory)
+
+    def frame_fields_compiled(self, base, prev, reset, rows, partial):
+        """``frame_fields`` with the curvature look-ahead from the common compiled frame; the law's command is the
+        same numpy call (every environment; at a partial reset only ``reset``'s rows are kept, as ``merge``
+        keeps them on the numpy path)."""
+        worst = np.abs(base["offtracking"]).max(axis=1) if self.U > 1 else np.zeros(self.N)
+        law = self._law_command(base["state"], reset, prev is None)
+        if partial:
+            worst = np.where(reset, worst, prev.max_offtracking)
+            law = np.where(reset[:, None], law, prev.law_steer)
+        elif prev is not None and not reset.all():
+            worst = np.maximum(prev.max_offtracking, worst)
+        return {"curvature_ahead": base.pop("curvature_ahead"), "law_steer": law, "max_offtracking": worst}
 
     def apply_action(self, a):
         drive, brake = self.driver.speed(self.state, self.ep["speed"])
