@@ -1,7 +1,7 @@
 # SAC hyperparameters: `default:` holds what every environment shares; a section named by an env id
 # overrides it key by key (env_kwargs, normalize and policy_kwargs merge). SAC is bound by gradient updates:
-# with 8 environments, train_freq 8 and gradient_steps 2 (a quarter of an update per environment step) it
-# ran at about 2,000 env-steps/s on this 2-core machine; its budget is max_minutes of wall time.
+# with 8 environments, train_freq 8 and gradient_steps 2 (train_freq counts vector steps: one update per 32
+# transitions) it ran at about 2,000 env-steps/s on this 2-core machine; its budget is max_minutes of wall time.
 default:
   n_envs: 8
   timesteps: 1500000
@@ -25,21 +25,17 @@ ArticBrakeBend-v0:
   # see ArticReverse-v0: a step's reward is small beside SAC's initial entropy bonus
   normalize: {norm_reward: true}
   ent_coef: auto_0.1
-  # 12 min without demonstrations levelled off at 55-70 % (evaluations from 0.4M steps on): the replay
-  # buffer starts with 200k steps of EBS (agents/train.py add_demonstrations), the budget is 28 min
-  demonstrations: {controller: ebs, steps: 200000}
-  timesteps: 4000000
-  max_minutes: 28
+  # tried (docs/training.md): the replay buffer started with 200k steps of EBS (`demonstrations: {controller:
+  # ebs, steps: 200000}`) and 28 minutes: periodic evaluations 50-70 % up to 1.8M steps, no better than
+  # without; not used for the shipped model
 ArticTrailerSteer-v0:
   # 12 min without demonstrations: 0.345 m mean maximum off-tracking against the law's 0.030 m
   demonstrations: {controller: path-following, steps: 100000}
   timesteps: 3000000
   max_minutes: 20
 ArticSplitBrake-v0:
-  # 12 min without demonstrations levelled off near 60 %; EBS (48.7 %) is the best classical demonstrator
-  demonstrations: {controller: ebs, steps: 100000}
-  timesteps: 4000000
-  max_minutes: 28
+  # 12 min levelled off near 60-65 %; demonstrations (EBS, 48.7 %) not tried after they gave nothing on
+  # ArticBrakeBend-v0
 ArticLaneChange-v0: {}
 ArticReverse-v0:
   gamma: 0.995
@@ -48,8 +44,7 @@ ArticReverse-v0:
   # Normalised rewards and an entropy coefficient from 0.1 (still tuned automatically):
   normalize: {gamma: 0.995, norm_reward: true}
   ent_coef: auto_0.1
-  # ... and still never docked in 1.1M steps (12 min): the replay buffer starts with 200k steps of the
-  # reversing LQR (91 % docked), the budget is 28 min
-  demonstrations: {controller: lqr, steps: 200000}
-  timesteps: 4000000
-  max_minutes: 28
+  # ... and still never docked in 1.1M steps (12 min). Tried (docs/training.md): the replay buffer started
+  # with 200k steps of the reversing LQR (`demonstrations: {controller: lqr, steps: 200000}`, 92 % docked) and
+  # 28 minutes, twice: one run reached 44 % on one periodic evaluation near 1.2M steps, the other (1.1M steps
+  # on a loaded machine) docked in 9 % at best; not used for the shipped model
