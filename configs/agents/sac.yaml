@@ -33,7 +33,7 @@ ArticTrailerSteer-v0:
   demonstrations: {controller: path-following, steps: 100000}
   timesteps: 3000000
   max_minutes: 20
-ArticSplitBrake-v0:
+ArticSplitBrake-v0: {}
   # 12 min levelled off near 60-65 %; demonstrations (EBS, 48.7 %) not tried after they gave nothing on
   # ArticBrakeBend-v0
 ArticLaneChange-v0: {}
