@@ -1,6 +1,7 @@
 """Training and evaluation: smoke runs of PPO and SAC on both headline envs, the expected ordering of the
 classical controllers, and a save-load round trip that reproduces actions."""
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -245,3 +246,22 @@ def test_train_set_overrides_env_keywords_and_checks_them_before_training(tmp_pa
     # the model was trained on the car and trailer: evaluating it on the default vehicle is refused
     with pytest.raises(ValueError, match="trained on vehicle 'car-trailer'"):
         evaluate("ArticReverse-v0", str(tmp_path / "run" / "model.zip"), episodes=2)
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_shipped_configs_have_a_section_for_every_env_that_the_algorithm_accepts(algo):
+    """configs/agents/{ppo,sac}.yaml load for every registered env (a section that is only comments would be
+    null and make the whole file unreadable), and every key is a run key or an argument of the SB3 class."""
+    import inspect
+
+    from stable_baselines3 import PPO, SAC
+
+    from artic_agents.train import RUN_KEYS, load_hyperparameters
+    from artic_env.envs import ENV_IDS
+    accepted = set(inspect.signature((PPO if algo == "ppo" else SAC).__init__).parameters) | RUN_KEYS
+    data = yaml.safe_load(open(Path(__file__).parents[1] / "configs" / "agents" / f"{algo}.yaml"))
+    for env_id in ENV_IDS:
+        assert isinstance(data.get(env_id), dict), f"{algo}.yaml: no mapping for {env_id}"
+        hp = load_hyperparameters(env_id, algo)
+        assert set(hp) <= accepted, (env_id, set(hp) - accepted)
+        assert hp["timesteps"] > 0 and hp["n_envs"] >= 1
