@@ -16,6 +16,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
+import yaml
 
 import artic_env  # noqa: F401
 from artic_env import dynamics as dyn
@@ -294,7 +295,9 @@ def test_shipped_models_match_the_observation_space(zip_path):
     spec = json.loads(zipfile.ZipFile(zip_path).read("data"))["observation_space"]
     shape = tuple(spec["_shape"])
     model = "spatial" if "spatial" in zip_path.stem else "yaw-roll"
-    env = gym.make(env_id, model=model)
+    cfg = zip_path.with_name(zip_path.stem + "_config.yaml")  # the env keywords it was trained with (vehicle=...)
+    kw = (yaml.safe_load(cfg.read_text()).get("run") or {}).get("env_kwargs") or {} if cfg.is_file() else {}
+    env = gym.make(env_id, **{"model": model, **kw})
     if env_id == "ArticTrailerSteer-v0" and shape == (13,) and env.observation_space.shape != shape:
         pytest.skip("shipped ArticTrailerSteer-v0 model of the layout before issue 12 (13 entries): retrained in "
                     "issue 12")
