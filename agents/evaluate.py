@@ -128,15 +128,18 @@ class LearnedPolicy:
         self.eps = stats.epsilon if stats is not None else 1e-8
         want = self.model.observation_space.shape
         have = env.single_observation_space.shape
+        trained, used = _trained_vehicle(path), getattr(getattr(env, "task", None), "vehicle", None)
+        other = trained is not None and used is not None and trained != used.name
         if want != have:
+            hint = (f"the model was trained on vehicle {trained!r}, the environment runs {used.name!r}: add --set "
+                    f"vehicle={trained}" if other else "another vehicle or environment version?")
             raise ValueError(f"--controller {path}: the model expects observations of shape {want}, the environment "
-                             f"gives {have} (another vehicle or environment version?)")
+                             f"gives {have} ({hint})")
         want_a, have_a = self.model.action_space.shape, env.single_action_space.shape
         if want_a != have_a:
             raise ValueError(f"--controller {path}: the model gives actions of shape {want_a}, the environment takes "
                              f"{have_a} (trained on another environment?)")
-        trained, used = _trained_vehicle(path), getattr(getattr(env, "task", None), "vehicle", None)
-        if trained is not None and used is not None and trained != used.name:
+        if other:
             raise ValueError(f"--controller {path}: the model was trained on vehicle {trained!r}, the environment "
                              f"runs {used.name!r} (same observation size, other dynamics); evaluate it on {trained!r}")
 

@@ -88,6 +88,8 @@ CASES = [
     (EVAL + ["--controller", "path-following"], "--controller path-following steers the trailer axles (3 actions"),
     (EVAL + ["--set", "vehicle=car-trailer", "--controller", "ArticBrakeBend-v0_ppo"],
      "the model was trained on vehicle 'tractor-semitrailer', the environment runs 'car-trailer'"),
+    (["evaluate", "ArticReverse-v0", "--episodes", "2", "--controller", "ArticReverse-v0_ppo-b-double"],
+     "trained on vehicle 'b-double', the environment runs 'tractor-semitrailer': add --set vehicle=b-double"),
     (EVAL + ["--controller", "ebs", "--episodes", "0"], "--episodes: must be within"),
     (EVAL + ["--controller", "ebs", "--episodes", "100000000"], "--episodes: must be within"),
     (EVAL + ["--controller", "ebs", "--seed", "-1"], "--seed: must be >= 0"),
