@@ -80,6 +80,16 @@ PRUNE_AFTER_TRIALS = 3  # MedianPruner: complete trials before any pruning
 PRUNE_FROM_EVALUATION = 2  # ... and only from this periodic evaluation on
 
 
+def make_pruner(objective: dict):
+    """The pruner of a search with this objective: median pruning after ``PRUNE_AFTER_TRIALS`` complete trials
+    from evaluation ``PRUNE_FROM_EVALUATION`` on (evaluations are reported as steps 1, 2, ...; Optuna prunes
+    from step ``n_warmup_steps`` on) for the success rate, none for other objectives."""
+    import optuna
+    if objective["metric"] != "success_rate":
+        return optuna.pruners.NopPruner()
+    return optuna.pruners.MedianPruner(n_startup_trials=PRUNE_AFTER_TRIALS, n_warmup_steps=PRUNE_FROM_EVALUATION)
+
+
 # --- the search space: names, where they go, samplers --------------------------------------------------------
 
 def _arguments(algo: str) -> tuple[set, set]:
@@ -450,8 +460,7 @@ def search(env_id: str, algo: str = "ppo", trials: int = 10, space=None, config=
                              f"this space {objective}: values would not compare; give another --out")
         before = len(old.trials)
     n_startup = max(2, min(10, (before + trials) // 3))
-    pruner = (optuna.pruners.MedianPruner(n_startup_trials=PRUNE_AFTER_TRIALS, n_warmup_steps=PRUNE_FROM_EVALUATION - 1)
-              if objective["metric"] == "success_rate" else optuna.pruners.NopPruner())
+    pruner = make_pruner(objective)
     study = optuna.create_study(study_name=name, storage=storage, load_if_exists=True,
                                 direction=objective["direction"],
                                 sampler=optuna.samplers.TPESampler(seed=seed + before, n_startup_trials=n_startup),

@@ -389,7 +389,9 @@ def cmd_tune(args) -> int:
         print(f"artic tune: continuing the search in {args.out}", file=sys.stderr)
     study = search(args.env_id, args.algo, args.trials, space=args.space, config=args.config,
                    timesteps=args.timesteps,
-                   trial_minutes=DEFAULT_TRIAL_MINUTES if args.trial_minutes is None else args.trial_minutes,
+                   # --timesteps alone: every trial the same steps (the config's max_minutes still caps them)
+                   trial_minutes=args.trial_minutes if args.trial_minutes is not None
+                   else (None if args.timesteps else DEFAULT_TRIAL_MINUTES),
                    seed=args.seed, out=args.out, progress=not args.quiet, command="artic " + " ".join(sys.argv[1:]))
     if not any(t.state.name == "COMPLETE" for t in study.trials):
         print("artic: error: no trial completed (trials.csv has their states; a failed trial's error is in its "
@@ -548,7 +550,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--algo", choices=("ppo", "sac"), default="ppo", help="ppo or sac (rllib: ppo)")
     p.add_argument("--trials", type=int, help="sb3: trials to run (with --out of an earlier search: trials to add)")
     p.add_argument("--trial-minutes", type=float,
-                   help="sb3: wall-time limit of each trial's training (default 3; validation comes on top)")
+                   help="sb3: wall-time limit of each trial's training (default 3, or with --timesteps the "
+                        "config's max_minutes; validation comes on top)")
     p.add_argument("--samples", type=int, help="rllib: trials (times each grid value)")
     p.add_argument("--space", help="search space YAML (default: the package's configs/agents/search/ALGO.yaml; "
                                    "rllib: configs/tune/ppo.yaml)")

@@ -193,3 +193,23 @@ def test_cli_errors_are_one_line(tmp_path, capsys, argv, fragment):
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and err[0].startswith("artic: error: "), err
     assert fragment.replace("{t}", t) in err[0]
+
+
+def test_pruning_starts_at_the_second_evaluation_after_three_complete_trials():
+    import optuna
+
+    from artic_agents.search import PRUNE_AFTER_TRIALS, PRUNE_FROM_EVALUATION, make_pruner
+    assert (PRUNE_AFTER_TRIALS, PRUNE_FROM_EVALUATION) == (3, 2)  # as the docs say
+    optuna.logging.set_verbosity(optuna.logging.ERROR)
+    study = optuna.create_study(direction="maximize", pruner=make_pruner({"metric": "success_rate"}))
+    for n in range(PRUNE_AFTER_TRIALS + 1):
+        t = study.ask()
+        t.report(0.0 if n == PRUNE_AFTER_TRIALS else 1.0, 1)  # evaluations are reported as steps 1, 2, ...
+        if n < PRUNE_AFTER_TRIALS:
+            assert not t.should_prune()  # too few complete trials
+            t.report(1.0, 2)
+            study.tell(t, 1.0)
+    assert not t.should_prune()  # a bad first evaluation is not enough
+    t.report(0.0, 2)
+    assert t.should_prune()  # below the median at the second
+    assert isinstance(make_pruner({"metric": "max_offtracking_m"}), optuna.pruners.NopPruner)
