@@ -1,7 +1,7 @@
 # SAC hyperparameters: `default:` holds what every environment shares; a section named by an env id
 # overrides it key by key (env_kwargs, normalize and policy_kwargs merge). SAC is bound by gradient updates:
 # with 8 environments, train_freq 8 and gradient_steps 2 (train_freq counts vector steps: one update per 32
-# transitions) it ran at about 2,000 env-steps/s on this 2-core machine; its budget is max_minutes of wall time.
+# transitions) it ran at about 1,200-1,900 env-steps/s on this 2-core machine; its budget is max_minutes of wall time.
 default:
   n_envs: 8
   timesteps: 1500000
@@ -34,7 +34,7 @@ ArticTrailerSteer-v0:
   timesteps: 3000000
   max_minutes: 20
 ArticSplitBrake-v0: {}
-  # 12 min levelled off near 60-65 %; demonstrations (EBS, 48.7 %) not tried after they gave nothing on
+  # 12 min reached 64.7 %, its curve still rising; demonstrations (EBS, 48.7 %) not tried after they gave nothing on
   # ArticBrakeBend-v0
 ArticLaneChange-v0: {}
 ArticReverse-v0:

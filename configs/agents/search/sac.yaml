@@ -1,6 +1,7 @@
 # Search space of `artic tune ENV --algo sac` (agents/search.py): the shape of ppo.yaml beside it. SAC is
 # bound by gradient updates (configs/agents/sac.yaml: 8 envs, train_freq 8): gradient_steps sets the updates
-# per environment step (1/8 to 1/2) and so the steps a trial's wall time buys.
+# made every 8 vector steps (64 transitions): 1/64 to 1/16 of an update per transition, and so the steps a
+# trial's wall time buys.
 default:
   objective: {metric: success_rate, direction: maximize, episodes: 100}
   learning_rate: {low: 1.0e-4, high: 1.0e-3, log: true}
