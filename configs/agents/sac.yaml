@@ -28,11 +28,10 @@ ArticBrakeBend-v0:
   # tried (docs/training.md): the replay buffer started with 200k steps of EBS (`demonstrations: {controller:
   # ebs, steps: 200000}`) and 28 minutes: periodic evaluations 50-70 % up to 1.8M steps, no better than
   # without; not used for the shipped model
-ArticTrailerSteer-v0:
-  # 12 min without demonstrations: 0.345 m mean maximum off-tracking against the law's 0.030 m
-  demonstrations: {controller: path-following, steps: 100000}
-  timesteps: 3000000
-  max_minutes: 20
+ArticTrailerSteer-v0: {}
+  # 12 min: 0.345 m mean maximum off-tracking against the law's 0.030 m. Tried (docs/training.md): 100k steps
+  # of the path-following law as demonstrations and 20 minutes (1.3M steps): 0.660 m and 68 % on the 300
+  # reported episodes, worse; not used for the shipped model
 ArticSplitBrake-v0: {}
   # 12 min reached 64.7 %, its curve still rising; demonstrations (EBS, 48.7 %) not tried after they gave nothing on
   # ArticBrakeBend-v0
