@@ -399,7 +399,8 @@ def plot_history(study, path: Path, title: str) -> None:
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("trial" + (" (grey lines: pruned or failed)" if others else ""))
     ax.set_ylabel(study.user_attrs["objective"]["metric"])
-    ax.set_title(title, fontsize=10)
+    import textwrap
+    ax.set_title("\n".join(textwrap.wrap(title, 90)), fontsize=10)  # long objectives wrap, not clip
     if done:
         ax.legend()
     fig.tight_layout()
