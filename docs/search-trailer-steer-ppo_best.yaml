@@ -1,0 +1,18 @@
+# Best trial of the Optuna study ArticTrailerSteer-v0_ppo (runs/ts-ppo-search/study.db): trial 6 of 10 (10 complete, 0 pruned, 0 failed)
+# objective: minimize max_offtracking_m (failed episodes count as 2.0) over 100 validation episodes from seed 70000: 0.0752064
+# each trial: seed 0, 5000000 steps or 4.0 min of training from configs/agents/ppo.yaml; searched: learning_rate, n_steps, batch_size, n_epochs, gae_lambda, clip_range, ent_coef, net_arch, log_std_init
+# the ArticTrailerSteer-v0 section of configs/agents/ppo.yaml with the best values: paste it into configs/agents/ppo.yaml
+# (its timesteps / max_minutes are the file's, not the trials' short budget)
+ArticTrailerSteer-v0:
+  timesteps: 5000000
+  eval_episodes: 32
+  policy_kwargs:
+    log_std_init: -0.9001636282972458
+    net_arch: [128, 128]
+  learning_rate: 0.00011993230955344122
+  n_steps: 128
+  batch_size: 512
+  n_epochs: 9
+  gae_lambda: 0.9622741197655748
+  clip_range: 0.2
+  ent_coef: 0.0
