@@ -16,7 +16,6 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
-import yaml
 
 import artic_env  # noqa: F401
 from artic_env import dynamics as dyn
@@ -295,8 +294,8 @@ def test_shipped_models_match_the_observation_space(zip_path):
     spec = json.loads(zipfile.ZipFile(zip_path).read("data"))["observation_space"]
     shape = tuple(spec["_shape"])
     model = "spatial" if "spatial" in zip_path.stem else "yaw-roll"
-    cfg = zip_path.with_name(zip_path.stem + "_config.yaml")  # the env keywords it was trained with (vehicle=...)
-    kw = (yaml.safe_load(cfg.read_text()).get("run") or {}).get("env_kwargs") or {} if cfg.is_file() else {}
+    from artic_agents.evaluate import model_config
+    kw = ((model_config(zip_path) or {}).get("run") or {}).get("env_kwargs") or {}  # trained with (vehicle=...)
     env = gym.make(env_id, **{"model": model, **kw})
     if env_id == "ArticTrailerSteer-v0" and shape == (13,) and env.observation_space.shape != shape:
         pytest.skip("shipped ArticTrailerSteer-v0 model of the layout before issue 12 (13 entries): retrained in "

@@ -407,19 +407,25 @@ class ArticTask:
                 self.trail.hints[k][~mask] = v[~mask]
             self.frame = self.frame.merge(new, mask)
 
+    def _sample_row(self, i):
+        """Environment ``i``'s next episode from its own generator, stored in ``ep`` with its route in ``routes``:
+        (the episode, its route, its (A, 2) friction left/right)."""
+        ep = self.sample_episode(self.rngs[i])
+        for k, v in ep.items():
+            if k not in self.ep:
+                self.ep[k] = np.zeros((self.N,) + np.shape(v), dtype=np.asarray(v).dtype)
+            self.ep[k][i] = v
+        route = self.make_route(ep)
+        self.routes.set(int(i), route)
+        mu = np.full((self.A, 2), float(ep["mu"]))
+        if "mu_right" in ep:
+            mu[:, 1] = float(ep["mu_right"])
+        return ep, route, mu
+
     def _sample_episodes_numpy(self, idx) -> None:
         """Each environment of ``idx``: its episode, route, parameters and start state (the reference)."""
         for i in idx:
-            ep = self.sample_episode(self.rngs[i])
-            for k, v in ep.items():
-                if k not in self.ep:
-                    self.ep[k] = np.zeros((self.N,) + np.shape(v), dtype=np.asarray(v).dtype)
-                self.ep[k][i] = v
-            route = self.make_route(ep)
-            self.routes.set(int(i), route)
-            mu = np.full((self.A, 2), float(ep["mu"]))
-            if "mu_right" in ep:
-                mu[:, 1] = float(ep["mu_right"])
+            ep, route, mu = self._sample_row(i)
             pi = self.variant_params(ep.get("load", 1.0), mu, ep.get("grade", 0.0), ep.get("camber", 0.0))
             self.params.assign(int(i), pi)
             xy0, h0, _ = route.at(0.0)
@@ -433,16 +439,7 @@ class ArticTask:
         same numbers: it computes every environment's row on its own)."""
         starts = np.empty((len(idx), 4))
         for j, i in enumerate(idx):
-            ep = self.sample_episode(self.rngs[i])
-            for k, v in ep.items():
-                if k not in self.ep:
-                    self.ep[k] = np.zeros((self.N,) + np.shape(v), dtype=np.asarray(v).dtype)
-                self.ep[k][i] = v
-            route = self.make_route(ep)
-            self.routes.set(int(i), route)
-            mu = np.full((self.A, 2), float(ep["mu"]))
-            if "mu_right" in ep:
-                mu[:, 1] = float(ep["mu_right"])
+            ep, route, mu = self._sample_row(i)
             # variant_params' row written in place: the load's parameters, then friction and road
             base = self.variant_base(ep.get("load", 1.0))
             self.params.assign(int(i), base)

@@ -42,6 +42,18 @@ def _frozen(x):
     return x
 
 
+def _frozen_values(values: dict) -> dict:
+    """``values`` with every array, dict of arrays and projection replaced by read-only views (``Frame.make``)."""
+    for k, v in values.items():
+        if type(v) is np.ndarray:
+            values[k] = _frozen(v)
+        elif type(v) is dict:
+            values[k] = {kk: _frozen(vv) for kk, vv in v.items()}
+        elif type(v) is Projection:
+            values[k] = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
+    return values
+
+
 @dataclass(frozen=True)
 class Frame:
     """Everything derived from one state of N environments (arrays (N, ...), SI units, read-only).
@@ -81,14 +93,7 @@ class Frame:
     @classmethod
     def make(cls, **values) -> "Frame":
         """Build a frame, every array read-only (geometry and projection included; not the state's own)."""
-        for k, v in values.items():
-            if type(v) is np.ndarray:
-                values[k] = _frozen(v)
-            elif type(v) is dict:
-                values[k] = {kk: _frozen(vv) for kk, vv in v.items()}
-            elif type(v) is Projection:
-                values[k] = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
-        return cls(**values)
+        return cls(**_frozen_values(values))
 
     @classmethod
     def make_owned(cls, owned: dict, **values) -> "Frame":
@@ -104,14 +109,7 @@ class Frame:
             elif type(v) is Projection:
                 for a in (v.s, v.lateral, v.heading, v.curvature, v.index):
                     a.flags.writeable = False
-        for k, v in values.items():
-            if type(v) is np.ndarray:
-                values[k] = _frozen(v)
-            elif type(v) is dict:
-                values[k] = {kk: _frozen(vv) for kk, vv in v.items()}
-            elif type(v) is Projection:
-                values[k] = Projection(*(_frozen(getattr(v, f.name)) for f in fields(v)))
-        return cls(**owned, **values)
+        return cls(**owned, **_frozen_values(values))
 
     def merge_rows(self, other: "Frame", idx: np.ndarray, state: State) -> "Frame":
         """This frame with environments ``idx`` (indices) taken from ``other``, describing ``state``."""
