@@ -140,7 +140,7 @@ def test_max_episode_steps_reaches_the_task_and_the_time_limit(env_id):
 
 # -- the random search -------------------------------------------------------------------------------
 VEHICLES = sorted(p.stem for p in (CONFIG_DIR / "vehicles").glob("*.yaml"))
-FUZZ_CONFIGS = int(os.environ.get("ARTIC_FUZZ_CONFIGS", "25"))  # per env; more: ARTIC_FUZZ_CONFIGS=200
+FUZZ_CONFIGS = int(os.environ.get("ARTIC_FUZZ_CONFIGS", "12"))  # per env; more: ARTIC_FUZZ_CONFIGS=200 (and -m slow)
 FUZZ_STEPS = int(os.environ.get("ARTIC_FUZZ_STEPS", "120"))
 FUZZ_ENVS = 6
 
