@@ -11,7 +11,8 @@ of them drawn before timing):
   envs through ``artic_env.sb3.make_vec_env`` with ``VecMonitor`` and ``VecNormalize`` as ``artic train``
   builds them, n_steps 128, batch 1024, 5 epochs, MlpPolicy [128, 128], torch on one thread): the time in
   the vector env's ``step_wait`` (the SB3 adapter itself, and with its wrappers) over the time of
-  ``PPO.learn`` for ``--ppo-iterations`` rollout + train cycles, with every environment's info dict built each
+  ``PPO.learn`` for ``--ppo-iterations`` rollout + train cycles (and the share the kernel alone would take of
+  those env-steps at N = 64: the floor under any environment layer), with every environment's info dict built each
   step (``infos="all"``, SB3's default convention) and with only finished environments' (``infos="done"``, what
   ``artic train`` uses).
 
@@ -179,6 +180,10 @@ def main() -> None:
                   f"adapter's step_wait {100 * p['adapter_cpu'] / p['total_cpu']:.1f} % of the CPU time "
                   f"({100 * p['adapter'] / p['total']:.1f} % of the wall time), with VecMonitor and VecNormalize "
                   f"{100 * p['wrapped_cpu'] / p['total_cpu']:.1f} % ({100 * p['wrapped'] / p['total']:.1f} %)")
+        # the floor under any environment layer: the kernel alone stepping the same env-steps at N = 64
+        floor = 64 * 128 * a.ppo_iterations / kern_small[1]
+        print(f"- the dynamics kernel alone would take {floor:.2f} s CPU of those env-steps (N = {small}): "
+              f"{100 * floor / p['total_cpu']:.1f} % of PPO's CPU time, the floor of the environment's share")
 
 
 if __name__ == "__main__":
