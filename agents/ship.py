@@ -15,6 +15,12 @@ to ``agents/models/<name>.zip`` and ``<name>_vecnormalize.pkl``, and writes besi
   (``competence_steps`` the step count there);
 - ``<name>_learning_curve.png``: training returns and success up to the checkpoint.
 
+A resumed run (``artic train --resume EARLIER``; its ``train_summary.json`` names ``resumed_from``) is shipped with
+its whole history: the monitors and periodic evaluations of every run in the chain, oldest first, each later
+run's monitor times shifted by the earlier runs' wall times and its step counts continuing from theirs, so
+``wall_time_s``, ``time_to_competence_s`` and the learning curve count all the training the model had; the
+summary then lists the chain in ``resumed_from``.
+
 A checkpoint of a longer run is the same model as a run stopped there: the shipped PPO/SAC settings have
 constant learning rates and clip ranges, so nothing in training depends on the total step count.
 """
@@ -39,31 +45,86 @@ def _monitor_rows(run: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
-def wall_time_at(rows: list[dict], steps: int) -> float:
-    """Training wall time (s) when ``steps`` environment steps had been taken, from the monitor's episode rows."""
-    total = np.cumsum([float(r["l"]) for r in rows])
+def _summary(run: Path) -> dict:
+    p = run / "train_summary.json"
+    return json.loads(p.read_text()) if p.is_file() else {}
+
+
+def run_chain(run: Path) -> list[Path]:
+    """The run folders whose training ``run`` continues, oldest first, ending with ``run``: each
+    ``train_summary.json``'s ``resumed_from`` (as written, else beside the run folder)."""
+    chain = [run]
+    while True:
+        earlier = _summary(chain[0]).get("resumed_from")
+        if not earlier:
+            return chain
+        cands = [Path(earlier), chain[0].parent / Path(earlier).name]
+        found = next((c for c in cands if (c / "monitor.csv").is_file()), None)
+        if found is None:
+            raise FileNotFoundError(f"{chain[0]}: resumed from {earlier}, whose run folder (monitor.csv) is not "
+                                    f"found; the shipped wall time would miss its training")
+        if any(found.resolve() == c.resolve() for c in chain):
+            raise ValueError(f"{chain[0]}: resumed_from makes a loop ({earlier})")
+        chain.insert(0, found)
+
+
+def history(chain: list[Path]) -> tuple[list[dict], np.ndarray]:
+    """The training monitor's episode rows of every run in ``chain`` (``t`` shifted by the earlier runs' wall
+    times) and the environment steps taken when each row's episode ended (continuing from the earlier runs'
+    step counts)."""
+    rows, steps, t_off, s_off = [], [], 0.0, 0
+    for k, run in enumerate(chain):
+        part = _monitor_rows(run)
+        total = s_off + np.cumsum([float(r["l"]) for r in part])
+        for r in part:
+            rows.append({**r, "t": str(float(r["t"]) + t_off)})
+        steps.extend(total.tolist())
+        if k + 1 < len(chain):  # where the next run starts: this run's recorded wall time and step count
+            summ = _summary(run)
+            t_off += float(summ.get("wall_time_s", float(part[-1]["t"]) if part else 0.0))
+            s_off = int(summ.get("timesteps", total[-1] if len(total) else s_off))
+    return rows, np.asarray(steps, float)
+
+
+def wall_time_at(rows: list[dict], steps: int, done: np.ndarray | None = None) -> float:
+    """Training wall time (s) when ``steps`` environment steps had been taken, from the monitor's episode rows
+    (``done``: the steps at each row's end, default their lengths' running sum)."""
+    total = np.cumsum([float(r["l"]) for r in rows]) if done is None else done
     t = np.array([float(r["t"]) for r in rows])
     i = int(np.searchsorted(total, steps))
     return float(t[min(i, len(t) - 1)])
 
 
-def competence(run: Path, steps: int, rows: list[dict]) -> dict:
-    """Steps and wall time at which the periodic evaluation's success first reached 90 % of the final score."""
-    path = run / "eval" / "evaluations.npz"
-    if not path.is_file():
+def _evaluations(chain: list[Path]) -> tuple[np.ndarray, np.ndarray] | None:
+    """Periodic evaluations of the runs in ``chain``: (step counts, success rates), oldest first."""
+    ts, succ = [], []
+    for run in chain:
+        path = run / "eval" / "evaluations.npz"
+        if not path.is_file():
+            continue
+        z = np.load(path)
+        if "successes" not in z or not len(z["timesteps"]):
+            continue
+        ts.append(z["timesteps"])
+        succ.append(np.mean(z["successes"], axis=1))
+    return (np.concatenate(ts), np.concatenate(succ)) if ts else None
+
+
+def competence(run: Path | list[Path], steps: int, rows: list[dict], done: np.ndarray | None = None) -> dict:
+    """Steps and wall time at which the periodic evaluation's success first reached 90 % of the final score
+    (``run``: a run folder or the chain of a resumed run)."""
+    ev = _evaluations(run if isinstance(run, list) else [run])
+    if ev is None:
         return {}
-    z = np.load(path)
-    if "successes" not in z or not len(z["timesteps"]):
-        return {}
-    keep = z["timesteps"] <= steps
-    ts, succ = z["timesteps"][keep], np.mean(z["successes"][keep], axis=1)
+    keep = ev[0] <= steps
+    ts, succ = ev[0][keep], ev[1][keep]
     if not len(ts):
         return {}
     final = float(np.mean(succ[-3:]))
     hit = np.flatnonzero(succ >= 0.9 * final)
     i = int(hit[0]) if len(hit) else len(ts) - 1
     return {"final_eval_success": round(final, 3), "competence_steps": int(ts[i]),
-            "time_to_competence_s": round(wall_time_at(rows, int(ts[i])), 1)}
+            "time_to_competence_s": round(wall_time_at(rows, int(ts[i]), done), 1)}
 
 
 def ship(run: str | Path, steps: int | None = None, name: str | None = None, dest: str | Path | None = None) -> Path:
@@ -84,8 +145,9 @@ def ship(run: str | Path, steps: int | None = None, name: str | None = None, des
         if not p.is_file():
             raise FileNotFoundError(f"{p}: not found (checkpoints: "
                                     f"{sorted(q.name for q in (run / 'checkpoints').glob('model_*_steps.zip'))})")
-    rows = _monitor_rows(run)
-    wall = wall_time_at(rows, steps)
+    chain = run_chain(run)
+    rows, done = history(chain)
+    wall = wall_time_at(rows, steps, done)
     dest.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(model, dest / f"{name}.zip")
     shutil.copyfile(norm, dest / f"{name}_vecnormalize.pkl")
@@ -96,12 +158,14 @@ def ship(run: str | Path, steps: int | None = None, name: str | None = None, des
     (dest / f"{name}_config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     summary = {"env_id": env_id, "algo": algo, "seed": cfg.get("seed"), "timesteps": int(steps),
                "wall_time_s": round(wall, 1), "steps_per_s": round(steps / max(wall, 1e-9), 1),
-               **competence(run, steps, rows)}
+               **competence(chain, steps, rows, done)}
+    if len(chain) > 1:
+        summary["resumed_from"] = [f"{c.name} ({int(_summary(c).get('timesteps', 0)):,} steps in "
+                                   f"{float(_summary(c).get('wall_time_s', 0.0)):.0f} s)" for c in chain[:-1]]
     (dest / f"{name}_train_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    # learning curve of the rows up to the checkpoint
-    total = np.cumsum([float(r["l"]) for r in rows])
-    keep = rows[: int(np.searchsorted(total, steps)) + 1]
-    with tempfile.TemporaryDirectory() as tmp, open(run / "monitor.csv") as f:
+    # learning curve of the rows up to the checkpoint (the chain's, for a resumed run)
+    keep = rows[: int(np.searchsorted(done, steps)) + 1]
+    with tempfile.TemporaryDirectory() as tmp, open(chain[0] / "monitor.csv") as f:
         head = f.readline()
         m = Path(tmp) / "monitor.csv"
         with open(m, "w", newline="") as g:

@@ -45,12 +45,26 @@ def test_smoke_training_writes_a_complete_run_folder(tmp_path, env_id, algo):
 
 
 def test_resume_continues_the_step_count(tmp_path):
-    cfg = tiny_config(tmp_path, "ArticBrakeBend-v0", "ppo")
+    cfg = tmp_path / "ppo.yaml"  # (episodes of 30 steps: both runs' monitors have rows)
+    cfg.write_text(yaml.safe_dump({"ArticBrakeBend-v0": {**TINY["ppo"], "env_kwargs": {"max_episode_steps": 30}}}))
     first = train("ArticBrakeBend-v0", "ppo", config=cfg, out=tmp_path / "a", progress=False)
     second = train("ArticBrakeBend-v0", "ppo", config=cfg, out=tmp_path / "b", resume=first, progress=False)
     s1 = json.loads((first / "train_summary.json").read_text())["timesteps"]
     s2 = json.loads((second / "train_summary.json").read_text())["timesteps"]
     assert s2 >= 2 * s1 - 1
+    # shipping the resumed run counts both runs' training: wall time, the learning curve's episodes, the chain
+    from artic_agents.ship import history, run_chain, ship
+    assert run_chain(second) == [first, second]
+    rows, done = history([first, second])
+    n1 = len((first / "monitor.csv").read_text().splitlines()) - 2
+    assert done[n1 - 1] <= s1 < done[n1] and done[-1] <= s2  # the second run's steps continue from the first's
+    w1 = json.loads((first / "train_summary.json").read_text())["wall_time_s"]
+    own = float((second / "monitor.csv").read_text().splitlines()[-1].split(",")[2])  # the second monitor's last t
+    ship(second, dest=tmp_path / "models", name="m")
+    summ = json.loads((tmp_path / "models" / "m_train_summary.json").read_text())
+    assert summ["timesteps"] == s2 and summ["resumed_from"][0].startswith(f"a ({s1:,} steps")
+    assert summ["wall_time_s"] == pytest.approx(w1 + own, abs=0.11)
+    assert (tmp_path / "models" / "m_learning_curve.png").is_file()
 
 
 def test_save_load_round_trip_reproduces_actions(tmp_path):
