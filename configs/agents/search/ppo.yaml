@@ -23,6 +23,9 @@ ArticTrailerSteer-v0:
   # the observation carries the path-following law's command: explore near it (the file has -1.5)
   log_std_init: {low: -2.5, high: -0.5}
 ArticLaneChange-v0:
+  # every PPO seed succeeds in 100 %: score the task's own measure, the rearward amplification (the
+  # path-following law 1.09); a failed episode counts as 2.5, worse than the unsteered A-triple's mean (2.07)
+  objective: {metric: rearward_amplification, direction: minimize, failure_value: 2.5}
   # at 88 km/h a standard deviation of 1 folds the A-triple at once (the file has -1.5)
   log_std_init: {low: -2.5, high: -0.5}
 ArticReverse-v0:
