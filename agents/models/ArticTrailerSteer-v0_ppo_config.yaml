@@ -1,11 +1,11 @@
 env_id: ArticTrailerSteer-v0
 algo: ppo
 seed: 1
-timesteps: 5005312
-max_minutes: 25
+timesteps: 15007744
+max_minutes: 28.0
 run:
   n_envs: 64
-  timesteps: 5005312
+  timesteps: 15007744
   max_minutes: 25
   eval_freq: 250000
   eval_episodes: 32
@@ -30,4 +30,4 @@ hyperparameters:
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
-shipped_from: ArticTrailerSteer-v0_ppo_s1/model.zip
+shipped_from: ts15m_s1/model.zip

@@ -26,8 +26,10 @@ ArticBrakeBend-v0:
   timesteps: 20000000
   max_minutes: 28
 ArticTrailerSteer-v0:
-  # periodic evaluation succeeds in 97-100 % from 0.5M steps on (seed 0); off-tracking keeps falling to 5M
-  timesteps: 5000000
+  # periodic evaluation succeeds in 97-100 % from 0.5M steps on (seed 0), but the off-tracking keeps falling:
+  # seeds 0-2 at 5M steps 0.024/0.037/0.045 m, at 15M 0.020/0.028/0.035 m (the law 0.030 m; docs/training.md)
+  timesteps: 15000000
+  max_minutes: 28
   eval_episodes: 32
   # the observation carries the path-following law's command: explore near it rather than at std 1
   policy_kwargs: {log_std_init: -1.5}
