@@ -19,7 +19,8 @@ A resumed run (``artic train --resume EARLIER``; its ``train_summary.json`` name
 its whole history: the monitors and periodic evaluations of every run in the chain, oldest first, each later
 run's monitor times shifted by the earlier runs' wall times and its step counts continuing from theirs, so
 ``wall_time_s``, ``time_to_competence_s`` and the learning curve count all the training the model had; the
-summary then lists the chain in ``resumed_from``.
+summary then lists the earlier runs, oldest first, with their steps and wall times, in ``resumed_from`` (a
+missing earlier run folder is an error: the shipped wall time would miss its training).
 
 A checkpoint of a longer run is the same model as a run stopped there: the shipped PPO/SAC settings have
 constant learning rates and clip ranges, so nothing in training depends on the total step count.

@@ -233,7 +233,9 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
     (out / "command.txt").write_text((command or " ".join(shlex.quote(a) for a in sys.argv)) + "\n")
     with open(out / "config.yaml", "w") as f:
         yaml.safe_dump({"env_id": env_id, "algo": algo, "seed": seed, "timesteps": total, "max_minutes": minutes,
-                        "run": {**run, "n_envs": n_envs}, "hyperparameters": hp}, f, sort_keys=False)
+                        "run": {**run, "n_envs": n_envs, "timesteps": total,
+                                **({"max_minutes": minutes} if minutes is not None else {})},
+                        "hyperparameters": hp}, f, sort_keys=False)  # (run: the values in effect, options included)
     torch.set_num_threads(1)  # the environment runs on the other core of the 2-core machine
 
     venv = make_training_env(env_id, n_envs, seed, env_kwargs, str(out / "monitor.csv"))

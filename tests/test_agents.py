@@ -48,7 +48,10 @@ def test_resume_continues_the_step_count(tmp_path):
     cfg = tmp_path / "ppo.yaml"  # (episodes of 30 steps: both runs' monitors have rows)
     cfg.write_text(yaml.safe_dump({"ArticBrakeBend-v0": {**TINY["ppo"], "env_kwargs": {"max_episode_steps": 30}}}))
     first = train("ArticBrakeBend-v0", "ppo", config=cfg, out=tmp_path / "a", progress=False)
-    second = train("ArticBrakeBend-v0", "ppo", config=cfg, out=tmp_path / "b", resume=first, progress=False)
+    second = train("ArticBrakeBend-v0", "ppo", config=cfg, out=tmp_path / "b", resume=first, progress=False,
+                   max_minutes=5)
+    run_cfg = yaml.safe_load((second / "config.yaml").read_text())["run"]  # the options in effect are recorded
+    assert run_cfg["max_minutes"] == 5 and run_cfg["timesteps"] == TINY["ppo"]["timesteps"]
     s1 = json.loads((first / "train_summary.json").read_text())["timesteps"]
     s2 = json.loads((second / "train_summary.json").read_text())["timesteps"]
     assert s2 >= 2 * s1 - 1

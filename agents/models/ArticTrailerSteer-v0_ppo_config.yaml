@@ -6,7 +6,7 @@ max_minutes: 28.0
 run:
   n_envs: 64
   timesteps: 15007744
-  max_minutes: 25
+  max_minutes: 28.0
   eval_freq: 250000
   eval_episodes: 32
   checkpoint_freq: 1000000

@@ -26,7 +26,7 @@ ArticBrakeBend-v0:
   timesteps: 20000000
   max_minutes: 28
 ArticTrailerSteer-v0:
-  # periodic evaluation succeeds in 97-100 % from 0.5M steps on (seed 0), but the off-tracking keeps falling:
+  # periodic evaluation succeeds in 91-100 % from 0.5M steps on (seeds 0-2), but the off-tracking keeps falling:
   # seeds 0-2 at 5M steps 0.024/0.037/0.045 m, at 15M 0.020/0.028/0.035 m (the law 0.030 m; docs/training.md)
   timesteps: 15000000
   max_minutes: 28
