@@ -43,7 +43,8 @@ PRUNED). Other objectives are not pruned (the periodic evaluation measures succe
 ``study.db`` (Optuna's SQLite storage: ``--out`` of an existing search continues it, ``--trials N`` adding N
 trials), ``trials.csv`` (number, state, value, the parameters, wall time, training steps, folder),
 ``best.yaml`` (the env's section of the config file updated by the best trial's values, ready to paste into
-``configs/agents/ALGO.yaml``, with comments naming the study, trials and objective), ``best.json`` (the same,
+``configs/agents/ALGO.yaml``, beside the file's ``default:`` section so that ``--config best.yaml`` trains with
+those settings, with comments naming the study, trials and objective), ``best.json`` (the same,
 machine-readable) and ``optimization_history.png`` (the value of each trial and the best so far). One progress
 line per trial on stdout (trials train without a progress bar; ``progress`` / ``--quiet`` is the validation's
 bar); each trial's ``artic train`` output goes to its folder's ``train.log``.
@@ -353,8 +354,11 @@ def write_trials_csv(study, path: Path) -> None:
                         t.user_attrs.get("timesteps", ""), t.user_attrs.get("run", "")])
 
 
-def write_best(study, out: Path, env_id: str, algo: str, base_section: dict, config_path: Path) -> dict | None:
-    """best.yaml and best.json of the study's best complete trial (None while there is none)."""
+def write_best(study, out: Path, env_id: str, algo: str, base_section: dict, config_path: Path,
+               default_section: dict | None = None) -> dict | None:
+    """best.yaml and best.json of the study's best complete trial (None while there is none). best.yaml holds
+    the config file's ``default:`` section as it is and the env's section updated by the best values, so that
+    ``artic train ENV --config best.yaml`` trains with the best trial's settings (at the file's budget)."""
     import optuna
     done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     if not done:
@@ -370,8 +374,11 @@ def write_best(study, out: Path, env_id: str, algo: str, base_section: dict, con
               f"# each trial: seed {meta['seed']}, {meta['timesteps']} steps or {meta['trial_minutes']} min of training "
               f"from {config_path}; searched: {', '.join(best.params)}",
               f"# the {env_id} section of {config_path} with the best values: paste it into configs/agents/{algo}.yaml",
-              f"# (its timesteps / max_minutes are the file's, not the trials' short budget)"]
-    text = "\n".join(header) + "\n" + yaml.safe_dump({env_id: section}, sort_keys=False, default_flow_style=None)
+              f"# (its timesteps / max_minutes are the file's, not the trials' short budget); the default: section",
+              f"# is that file's, so that `artic train {env_id} --algo {algo} --config best.yaml` trains with the best",
+              f"# trial's settings"]
+    sections = ({"default": default_section} if default_section else {}) | {env_id: section}
+    text = "\n".join(header) + "\n" + yaml.safe_dump(sections, sort_keys=False, default_flow_style=None)
     (out / "best.yaml").write_text(text)
     payload = {"study": study.study_name, "trial": best.number, "value": best.value, "params": best.params,
                "settings": settings, "section": section, "objective": meta["objective"],
@@ -436,7 +443,9 @@ def search(env_id: str, algo: str = "ppo", trials: int = 10, space=None, config=
     config_path = Path(config) if config else AGENT_CONFIG_DIR / f"{algo}.yaml"
     hp = load_hyperparameters(env_id, algo, config_path)  # the base every trial starts from
     from artic_env._yaml import load
-    base_section = dict((load(config_path.read_text()) or {}).get(env_id) or {})  # what best.yaml updates
+    file_sections = load(config_path.read_text()) or {}
+    base_section = dict(file_sections.get(env_id) or {})  # what best.yaml updates
+    default_section = dict(file_sections.get("default") or {})  # best.yaml keeps it, so --config best.yaml works
     total = int(timesteps if timesteps is not None else hp.get("timesteps", 100_000))
     minutes = trial_minutes if trial_minutes is not None else hp.get("max_minutes")
     eval_kwargs = dict(hp.get("env_kwargs") or {})  # validation: the task as the config defines it
@@ -528,7 +537,7 @@ def search(env_id: str, algo: str = "ppo", trials: int = 10, space=None, config=
         k += 1
         print(progress_line(study, t, trials, k), flush=True)
         write_trials_csv(study, out / "trials.csv")
-        write_best(study, out, env_id, algo, base_section, config_path)
+        write_best(study, out, env_id, algo, base_section, config_path, default_section)
         try:
             plot_history(study, out / "optimization_history.png",
                          f"{name}: {describe_objective(objective)}")

@@ -35,7 +35,11 @@ def _write(path, data):
 @pytest.fixture(scope="module")
 def study_dir(tmp_path_factory):
     d = tmp_path_factory.mktemp("search")
-    cfg, space = _write(d / "cfg.yaml", {ENV: TINY}), _write(d / "space.yaml", SPACE)
+    # the run settings in a default: section, the rest in the env's (as configs/agents/ppo.yaml has them)
+    run_keys = ("n_envs", "eval_freq", "eval_episodes", "normalize")
+    cfg = _write(d / "cfg.yaml", {"default": {k: TINY[k] for k in run_keys},
+                                  ENV: {k: v for k, v in TINY.items() if k not in run_keys}})
+    space = _write(d / "space.yaml", SPACE)
     search(ENV, "ppo", 2, space=space, config=cfg, out=d / "out", progress=False, command="test")
     return d
 
@@ -95,6 +99,13 @@ def test_best_yaml_is_the_best_trial_and_its_value_is_what_the_model_scores(stud
     assert section["timesteps"] == TINY["timesteps"]  # the file's other settings stay
     info = json.loads((out / "best.json").read_text())
     assert info["trial"] == best.number and info["value"] == best.value
+    # --config best.yaml trains with the best trial's settings, the default: section's included
+    from artic_agents.train import load_hyperparameters
+    trial = yaml.safe_load(open(f"{best.user_attrs['run']}/trial.yaml"))[ENV]
+    again = load_hyperparameters(ENV, "ppo", out / "best.yaml")
+    assert again["n_envs"] == TINY["n_envs"] and again["normalize"] == TINY["normalize"]
+    assert {k: v for k, v in again.items() if k != "max_minutes"} == \
+        {k: v for k, v in trial.items() if k != "max_minutes"}
     # scored again: the trial's model on the same validation episodes, validated on the config's env keywords
     res, _ = evaluate(ENV, f"{best.user_attrs['run']}/model.zip", 3, VALIDATION_SEED, {})
     assert res["success_rate"] == best.value
