@@ -44,6 +44,7 @@ import os
 import shlex
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -72,6 +73,12 @@ def load_hyperparameters(env_id: str, algo: str, config: str | os.PathLike | Non
         raise ValueError(f"{path}: expected a mapping of environment ids (and default) to hyperparameter mappings")
     if env_id not in data and "default" not in data:
         raise ValueError(f"{path}: no section for {env_id} and no default section (sections: {', '.join(data)})")
+    if "default" not in data and path.resolve() != (AGENT_CONFIG_DIR / f"{algo}.yaml").resolve():
+        missing = sorted({"n_envs", "normalize", "eval_freq"} - set(data[env_id]))
+        if missing:  # a section copied out of the package file loses the default: section it relied on
+            warnings.warn(f"{path}: no default: section, so only its {env_id} section applies; unset "
+                          f"{', '.join(missing)} take artic train's own defaults (16 envs, no VecNormalize, "
+                          f"evaluation every 100,000 steps), not configs/agents/{algo}.yaml's", stacklevel=2)
     hp = dict(data.get("default") or {})
     for key, value in (data.get(env_id) or {}).items():
         if key in ("env_kwargs", "normalize", "policy_kwargs") and isinstance(value, dict):

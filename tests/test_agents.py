@@ -70,6 +70,20 @@ def test_resume_continues_the_step_count(tmp_path):
     assert (tmp_path / "models" / "m_learning_curve.png").is_file()
 
 
+def test_a_config_without_a_default_section_warns_about_the_run_settings_it_lacks(tmp_path):
+    from artic_agents.train import load_hyperparameters
+    p = tmp_path / "ppo.yaml"
+    p.write_text(yaml.safe_dump({"ArticBrakeBend-v0": {"learning_rate": 1e-4}}))
+    with pytest.warns(UserWarning, match="eval_freq, n_envs, normalize take artic train's own defaults"):
+        hp = load_hyperparameters("ArticBrakeBend-v0", "ppo", p)
+    assert hp == {"learning_rate": 1e-4}
+    p.write_text(yaml.safe_dump({"default": {"n_envs": 4}, "ArticBrakeBend-v0": {"learning_rate": 1e-4}}))
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert load_hyperparameters("ArticBrakeBend-v0", "ppo", p) == {"n_envs": 4, "learning_rate": 1e-4}
+
+
 def test_save_load_round_trip_reproduces_actions(tmp_path):
     import gymnasium as gym
     from stable_baselines3 import PPO
