@@ -5,7 +5,8 @@ wall time, one panel per environment, one line per run (seed).
                                  [--until ArticReverse-v0_ppo_s0=6000000 ...]
 
 The periodic evaluation is the run's ``eval/evaluations.npz`` (``eval_episodes`` episodes from seed + 10000,
-deterministic policy); wall time is read off the training monitor at each evaluation's step count. ``--until
+deterministic policy); wall time is read off the training monitor at each evaluation's step count (a resumed
+run with the runs it continues, as ``artic_agents.ship`` counts them). ``--until
 RUN=STEPS`` cuts a run at a step count (a run shipped at a checkpoint).
 """
 from __future__ import annotations
@@ -16,17 +17,20 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from artic_agents.ship import _monitor_rows, wall_time_at
+from artic_agents.ship import _evaluations, history, run_chain, wall_time_at
 
 
 def curve(run: Path, until: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Steps, wall time (s) and success rate of a run's periodic evaluations."""
-    z = np.load(run / "eval" / "evaluations.npz")
-    ts = z["timesteps"]
-    succ = np.mean(z["successes"], axis=1) if "successes" in z else np.full(len(ts), np.nan)
+    chain = run_chain(run)
+    ev = _evaluations(chain)
+    if ev is None:  # no success column: the steps, success unknown
+        ts = np.load(run / "eval" / "evaluations.npz")["timesteps"]
+        ev = ts, np.full(len(ts), np.nan)
+    ts, succ = ev
     keep = ts <= until if until else np.ones(len(ts), bool)
-    rows = _monitor_rows(run)
-    wall = np.array([wall_time_at(rows, int(t)) for t in ts[keep]])
+    rows, done = history(chain)
+    wall = np.array([wall_time_at(rows, int(t), done) for t in ts[keep]])
     return ts[keep], wall, succ[keep]
 
 

@@ -87,12 +87,11 @@ def history(chain: list[Path]) -> tuple[list[dict], np.ndarray]:
     return rows, np.asarray(steps, float)
 
 
-def wall_time_at(rows: list[dict], steps: int, done: np.ndarray | None = None) -> float:
+def wall_time_at(rows: list[dict], steps: int, done: np.ndarray) -> float:
     """Training wall time (s) when ``steps`` environment steps had been taken, from the monitor's episode rows
-    (``done``: the steps at each row's end, default their lengths' running sum)."""
-    total = np.cumsum([float(r["l"]) for r in rows]) if done is None else done
+    and the steps at each row's end (``history``)."""
     t = np.array([float(r["t"]) for r in rows])
-    i = int(np.searchsorted(total, steps))
+    i = int(np.searchsorted(done, steps))
     return float(t[min(i, len(t) - 1)])
 
 
@@ -111,10 +110,10 @@ def _evaluations(chain: list[Path]) -> tuple[np.ndarray, np.ndarray] | None:
     return (np.concatenate(ts), np.concatenate(succ)) if ts else None
 
 
-def competence(run: Path | list[Path], steps: int, rows: list[dict], done: np.ndarray | None = None) -> dict:
+def competence(chain: list[Path], steps: int, rows: list[dict], done: np.ndarray) -> dict:
     """Steps and wall time at which the periodic evaluation's success first reached 90 % of the final score
-    (``run``: a run folder or the chain of a resumed run)."""
-    ev = _evaluations(run if isinstance(run, list) else [run])
+    (``chain``: the run and the runs it continues, ``run_chain``)."""
+    ev = _evaluations(chain)
     if ev is None:
         return {}
     keep = ev[0] <= steps
@@ -161,8 +160,9 @@ def ship(run: str | Path, steps: int | None = None, name: str | None = None, des
                "wall_time_s": round(wall, 1), "steps_per_s": round(steps / max(wall, 1e-9), 1),
                **competence(chain, steps, rows, done)}
     if len(chain) > 1:
-        summary["resumed_from"] = [f"{c.name} ({int(_summary(c).get('timesteps', 0)):,} steps in "
-                                   f"{float(_summary(c).get('wall_time_s', 0.0)):.0f} s)" for c in chain[:-1]]
+        earlier = [(c, _summary(c)) for c in chain[:-1]]
+        summary["resumed_from"] = [f"{c.name} ({int(s.get('timesteps', 0)):,} steps in "
+                                   f"{float(s.get('wall_time_s', 0.0)):.0f} s)" for c, s in earlier]
     (dest / f"{name}_train_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     # learning curve of the rows up to the checkpoint (the chain's, for a resumed run)
     keep = rows[: int(np.searchsorted(done, steps)) + 1]
