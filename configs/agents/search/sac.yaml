@@ -17,3 +17,6 @@ ArticTrailerSteer-v0:
   objective: {metric: max_offtracking_m, direction: minimize, failure_value: 2.0}
 ArticReverse-v0:
   gamma: {choices: [0.99, 0.995, 0.998]}
+ArticLaneChange-v0:
+  # the shipped SAC succeeds in 100 % (as PPO): score the rearward amplification, as the PPO search does
+  objective: {metric: rearward_amplification, direction: minimize, failure_value: 2.5}
