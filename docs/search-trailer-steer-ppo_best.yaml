@@ -26,7 +26,9 @@ default:
   ent_coef: 0.0
   env_kwargs: {}
 ArticTrailerSteer-v0:
-  timesteps: 5000000
+  # budget updated by hand when configs/agents/ppo.yaml went from 5M steps to 15M within 28 minutes
+  timesteps: 15000000
+  max_minutes: 28
   eval_episodes: 32
   policy_kwargs:
     log_std_init: -0.9001636282972458

@@ -17,7 +17,7 @@ default:
   ent_coef: {choices: [0.0, 0.0001, 0.001, 0.01]}
   net_arch: {choices: {small: [64, 64], medium: [128, 128], large: [256, 256]}}
 ArticTrailerSteer-v0:
-  # success (off-tracking below 0.5 m) is 96-100 % for every PPO seed: score the off-tracking itself; an
+  # success (off-tracking below 0.5 m) is 93-100 % for every PPO seed: score the off-tracking itself; an
   # episode that fails (jack-knife) counts as 2 m, worse than the unsteered trailer's mean (1.52 m)
   objective: {metric: max_offtracking_m, direction: minimize, failure_value: 2.0}
   # the observation carries the path-following law's command: explore near it (the file has -1.5)
