@@ -423,7 +423,11 @@ def progress_line(study, t, n_new: int, k: int) -> str:
         state += f" ({t.user_attrs.get('error', 'see its train.log')})"
     done = [s for s in study.trials if s.state == optuna.trial.TrialState.COMPLETE]
     best = f"best {study.best_value:.4g} (trial {study.best_trial.number})" if done else "no complete trial yet"
-    base = " [the config's values]" if t.user_attrs.get("baseline") else ""
+    base = ""
+    if t.user_attrs.get("baseline"):
+        sampled = [n for n in t.params if n not in (t.user_attrs.get("baseline_values") or t.params)]
+        base = (" [the config's values" + (f"; sampled, the config does not set them: {', '.join(sampled)}"
+                                          if sampled else "") + "]")
     return (f"trial {t.number} ({k}/{n_new}): {state} | {best} | {dur:.1f} min, {t.user_attrs.get('timesteps', '?')} "
             f"steps | {shown}{base}")
 
@@ -489,8 +493,8 @@ def search(env_id: str, algo: str = "ppo", trials: int = 10, space=None, config=
             ov = optuna_value(params[n], v) if v is not None else None
             if ov is not None:
                 current[n] = ov
-        if current:
-            study.enqueue_trial(current, user_attrs={"baseline": True})
+        if current:  # a searched parameter the config does not set is sampled (and named in the progress line)
+            study.enqueue_trial(current, user_attrs={"baseline": True, "baseline_values": sorted(current)})
 
     def run_trial(trial) -> float:
         values = {n: suggest(trial, n, spec) for n, spec in params.items()}

@@ -77,6 +77,11 @@ def test_a_search_writes_its_outputs_and_samples_inside_the_space(study_dir):
     base = study.trials[0]
     assert base.user_attrs.get("baseline") and base.params["learning_rate"] == 3.0e-4
     assert base.params["net_arch"] == "tiny" and base.params["n_epochs"] == 1
+    # ... and says which searched parameters the config does not set (sampled, so not the config's values)
+    from artic_agents.search import progress_line
+    line = progress_line(study, base, 2, 1)
+    assert "[the config's values; sampled, the config does not set them: clip_range, reward_failure]" in line, line
+    assert "config" not in progress_line(study, study.trials[1], 2, 2)
 
 
 def row_value(rows, number):

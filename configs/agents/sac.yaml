@@ -20,6 +20,8 @@ default:
   gradient_steps: 2
   gamma: 0.99
   tau: 0.005
+  # SB3's default, written out so that a search's first trial (the file's values) uses it too
+  ent_coef: auto
   env_kwargs: {}
 ArticBrakeBend-v0:
   # see ArticReverse-v0: a step's reward is small beside SAC's initial entropy bonus
