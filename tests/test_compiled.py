@@ -234,3 +234,23 @@ def test_sb3_infos_done_keeps_finished_environments_infos():
     assert ends >= 4
     with pytest.raises(ValueError, match="infos must be one of"):
         make_vec_env("ArticBrakeBend-v0", 2, infos="some")
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_brake_bend_steering_effort_is_charged_as_documented(compiled):
+    """``reward_steer`` subtracts w x (steer correction / its maximum)^2 per step (the action is clipped to
+    +-1 first) and changes nothing else: same states, observations, flags, on both paths."""
+    w = 0.3
+    plain, charged = (BrakeBendTask(N, compiled=compiled, **kw) for kw in ({}, {"reward_steer": w}))
+    for t in (plain, charged):
+        t.seed(list(range(200, 200 + N)))
+        t.reset_envs(np.arange(N))
+    rng = np.random.default_rng(3)
+    for k in range(40):
+        a = rng.uniform(-1.5, 1.5, (N, plain.action_size))
+        (o1, r1, te1, tr1, _), (o2, r2, te2, tr2, _) = plain.step(a), charged.step(a)
+        assert_identical(o1, o2, f"step {k}: observation")
+        assert_identical(te1, te2, f"step {k}: terminated")
+        np.testing.assert_allclose(r1 - r2, w * np.clip(a[:, 0], -1, 1) ** 2, rtol=1e-12, atol=1e-12)
+        if (te1 | tr1).any():
+            break

@@ -67,7 +67,9 @@ n = U + 2C + G + 12 (default vehicle ``tractor-semitrailer``: 19):
 Per step: ``reward_speed`` x speed shed (m/s), minus ``reward_lane`` x (lane error / half width)^2,
 minus ``reward_articulation`` x ((|articulation| - soft) / soft)^2 beyond ``soft_articulation_deg``,
 minus ``reward_time`` per step while braking (the speed shed adds up to the same whatever the stopping
-distance; this term makes shorter stops worth more); ``reward_success`` on success, ``reward_failure`` on failure.
+distance; this term makes shorter stops worth more), minus ``reward_steer`` x (steer correction / its maximum)^2
+(the steering effort; 0 by default, set for training in ``configs/agents/ppo.yaml``: without it PPO learned to
+weave, full corrections from side to side); ``reward_success`` on success, ``reward_failure`` on failure.
 
 ## Starting state
 In line on the straight approach at the entry speed, ``approach_m`` before the bend.
@@ -329,6 +331,7 @@ class BrakeBendTask(ArticTask):
 
     def apply_action(self, a):
         st, p, c, f = self.state, self.params, self.cfg, self.frame
+        self.steer_effort = a[:, 0] ** 2  # charged by evaluate (reward_steer)
         steer = np.zeros((self.N, self.A))
         steer[:, self.steer_axles_tractor] = (f.driver_steer + a[:, 0] * math.radians(c["steer_correction_max_deg"]))[:, None]
         drive, service = self.driver.speed(st, self.ep["speed"])
@@ -387,6 +390,8 @@ class BrakeBendTask(ArticTask):
                   - np.where(braking, c["reward_time"], 0.0)
                   - c["reward_articulation"] * (np.maximum(art - soft, 0.0) / soft) ** 2
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
+        if c["reward_steer"]:
+            reward = reward - c["reward_steer"] * self.steer_effort
         info["failure"] = FAILURE_NAMES[fail]
         info["brake_level"] = prev.pedal.copy()  # applied during this step
         info["yaw_departure_deg"] = np.degrees(frame.yaw_departure)
@@ -422,6 +427,7 @@ class BrakeBendTask(ArticTask):
 
     def apply_action_compiled(self, a):
         st, p, c, f, d = self.state, self.params, self.cfg, self.frame, self.driver
+        self.steer_effort = a[:, 0] ** 2  # charged by evaluate (reward_steer)
         N, A = self.N, self.A
         steer, drive, brake = np.empty((N, A)), np.empty(N), np.empty((N, A, 2))
         speed_control(st.vel, self.ep["speed"], float(d.gains.speed_gain_per_s), float(d.gains.shift_speed),
@@ -439,6 +445,8 @@ class BrakeBendTask(ArticTask):
                   frame.speed, frame.lateral_speed, frame.lane_error, frame.front_s, prev.brake_t0, prev.speed,
                   info["articulation_deg"], self.ep["brake_at_m"], self._eval_cfg, self.max_dev, reward, fail,
                   success, dep_deg, stop)
+        if self.cfg["reward_steer"]:
+            reward -= self.cfg["reward_steer"] * self.steer_effort
         info["failure"] = FAILURE_NAMES[fail]
         info["brake_level"] = prev.pedal.copy()
         info["yaw_departure_deg"] = dep_deg

@@ -47,6 +47,7 @@ params:
   reward_articulation: {default: 0.2, range: [0.0, 1000.0], doc: "times ((|articulation| - soft) / soft)^2 per step beyond the soft limit"}
   reward_success: {default: 10.0, range: [0.0, 10000.0]}
   reward_failure: {default: -10.0, range: [-10000.0, 0.0]}
+  reward_steer: {default: 0.0, range: [0.0, 1000.0], doc: "times (steer correction / its maximum)^2 per step: the steering effort"}
   driver_preview_m: {default: 8.0, range: [0.0, 30.0], unit: m}
   driver_lateral_gain: {default: 1.0, range: [0.0, 5.0]}
   driver_heading_gain: {default: 1.0, range: [0.0, 5.0]}
