@@ -1,11 +1,11 @@
 env_id: ArticBrakeBend-v0
 algo: ppo
 seed: 1
-timesteps: 13641216
+timesteps: 17043008
 max_minutes: 28
 run:
   n_envs: 64
-  timesteps: 13641216
+  timesteps: 17043008
   max_minutes: 28
   eval_freq: 250000
   eval_episodes: 64
@@ -14,7 +14,8 @@ run:
     norm_obs: true
     norm_reward: true
     gamma: 0.99
-  env_kwargs: {}
+  env_kwargs:
+    reward_steer: 0.05
 hyperparameters:
   policy: MlpPolicy
   policy_kwargs:
