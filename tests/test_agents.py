@@ -296,3 +296,21 @@ def test_shipped_configs_have_a_section_for_every_env_that_the_algorithm_accepts
         hp = load_hyperparameters(env_id, algo)
         assert set(hp) <= accepted, (env_id, set(hp) - accepted)
         assert hp["timesteps"] > 0 and hp["n_envs"] >= 1
+
+
+def test_steering_activity_measures_the_steer_correction_and_the_fold():
+    """agents/steering.py (the weave diagnostic of docs/training.md): EBS never steers; a constant correction of
+    half the maximum measures 0.5 before and during braking, and rocks the combination more than EBS does."""
+    import numpy as np
+
+    from artic_agents.steering import steering_activity
+
+    def half_left(obs):
+        a = np.zeros((obs.shape[0], 4), np.float32)
+        a[:, 0] = 0.5
+        return a
+    ebs = steering_activity("ebs", episodes=6, seed=50000)
+    assert ebs["steer_cruise"] == 0.0 and ebs["steer_braking"] == 0.0
+    const = steering_activity(half_left, episodes=6, seed=50000)
+    assert const["steer_cruise"] == pytest.approx(0.5) and const["steer_braking"] == pytest.approx(0.5)
+    assert const["articulation_deg"] > ebs["articulation_deg"] > 0

@@ -25,9 +25,9 @@ ArticBrakeBend-v0:
   # 10M steps (24.5 min on a loaded machine) reached 91.4 % success; the rest of the 30-minute budget goes to steps
   timesteps: 20000000
   max_minutes: 28
-  # a charge for steering effort: without it every seed learned to weave (steer corrections of 0.9 of the
-  # maximum on average, from side to side, articulation rate 6 times EBS's) and jack-knifed more than EBS
-  # (docs/training.md)
+  # a charge for steering effort: without it the shipped seed weaved (steer corrections of 0.9 of the
+  # maximum on average, from side to side, articulation rate 6 times EBS's) and two of three seeds
+  # jack-knifed more than EBS (docs/training.md)
   env_kwargs: {reward_steer: 0.05}
 ArticTrailerSteer-v0:
   # periodic evaluation succeeds in 91-100 % from 0.5M steps on (seeds 0-2), but the off-tracking keeps falling:
