@@ -532,6 +532,7 @@ class ArticTask:
 
     def step(self, action):
         a = self.check_action(action)
+        self.action = a  # the clipped action of this step, for evaluate's action terms
         prev = self.frame
         fast = self.compiled
         inputs = self.apply_action_compiled(a) if fast and self.has_compiled("apply_action_compiled") \

@@ -331,7 +331,6 @@ class BrakeBendTask(ArticTask):
 
     def apply_action(self, a):
         st, p, c, f = self.state, self.params, self.cfg, self.frame
-        self.steer_effort = a[:, 0] ** 2  # charged by evaluate (reward_steer)
         steer = np.zeros((self.N, self.A))
         steer[:, self.steer_axles_tractor] = (f.driver_steer + a[:, 0] * math.radians(c["steer_correction_max_deg"]))[:, None]
         drive, service = self.driver.speed(st, self.ep["speed"])
@@ -391,7 +390,7 @@ class BrakeBendTask(ArticTask):
                   - c["reward_articulation"] * (np.maximum(art - soft, 0.0) / soft) ** 2
                   + np.where(success, c["reward_success"], 0.0) + np.where(fail > 0, c["reward_failure"], 0.0))
         if c["reward_steer"]:
-            reward = reward - c["reward_steer"] * self.steer_effort
+            reward = reward - c["reward_steer"] * self.action[:, 0] ** 2  # the step's clipped action (step)
         info["failure"] = FAILURE_NAMES[fail]
         info["brake_level"] = prev.pedal.copy()  # applied during this step
         info["yaw_departure_deg"] = np.degrees(frame.yaw_departure)
@@ -427,7 +426,6 @@ class BrakeBendTask(ArticTask):
 
     def apply_action_compiled(self, a):
         st, p, c, f, d = self.state, self.params, self.cfg, self.frame, self.driver
-        self.steer_effort = a[:, 0] ** 2  # charged by evaluate (reward_steer)
         N, A = self.N, self.A
         steer, drive, brake = np.empty((N, A)), np.empty(N), np.empty((N, A, 2))
         speed_control(st.vel, self.ep["speed"], float(d.gains.speed_gain_per_s), float(d.gains.shift_speed),
@@ -446,7 +444,7 @@ class BrakeBendTask(ArticTask):
                   info["articulation_deg"], self.ep["brake_at_m"], self._eval_cfg, self.max_dev, reward, fail,
                   success, dep_deg, stop)
         if self.cfg["reward_steer"]:
-            reward -= self.cfg["reward_steer"] * self.steer_effort
+            reward -= self.cfg["reward_steer"] * self.action[:, 0] ** 2
         info["failure"] = FAILURE_NAMES[fail]
         info["brake_level"] = prev.pedal.copy()
         info["yaw_departure_deg"] = dep_deg
