@@ -11,7 +11,8 @@ import numpy as np
 ENV_ID = "ArticBrakeBend-v0"
 
 
-def steering_activity(controller: str, episodes: int = 64, seed: int = 50000, env_kwargs: dict | None = None) -> dict:
+def steering_activity(controller, episodes: int = 64, seed: int = 50000, env_kwargs: dict | None = None) -> dict:
+    """``controller``: a built-in controller's name, a model path or id, or a function of the observations."""
     import gymnasium as gym
 
     import artic_env  # noqa: F401
@@ -35,7 +36,10 @@ def steering_activity(controller: str, episodes: int = 64, seed: int = 50000, en
         if done.all():
             break
     env.close()
-    mean = lambda xs: float(np.concatenate(xs).mean()) if sum(x.size for x in xs) else float("nan")  # noqa: E731
+
+    def mean(parts):
+        values = np.concatenate(parts)
+        return float(values.mean()) if values.size else float("nan")
     return {"controller": getattr(controller, "__name__", controller), "steer_cruise": mean(cruise), "steer_braking": mean(braking),
             "articulation_deg": mean(art), "articulation_rate": mean(rate)}
 
