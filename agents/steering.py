@@ -1,6 +1,9 @@
 """Steering activity of a controller on ArticBrakeBend-v0 (a maintainer's diagnostic, docs/training.md): the mean
-|steer correction| (action 0, as a fraction of its maximum) before and during braking, and the mean |articulation|
-and |articulation rate| of the first coupling, over the live steps of ``episodes`` episodes from ``seed``.
+|steer correction| (action 0, as a fraction of its maximum) before and during braking, how much of it before
+braking is a steady correction (the mean over the episodes of |the episode's mean correction|), the share of
+episodes whose steady correction steers into the bend, the sign changes of the correction per second before
+braking (a side-to-side weave changes sign often, a steady correction seldom), and the mean |articulation| and
+|articulation rate| of the first coupling, over the live steps of ``episodes`` episodes from ``seed``.
 
     python -m artic_agents.steering ebs ArticBrakeBend-v0_ppo runs/RUN/model.zip --episodes 64 --seed 50000
 """
@@ -22,13 +25,15 @@ def steering_activity(controller, episodes: int = 64, seed: int = 50000, env_kwa
     obs, _ = env.reset(seed=seed)
     task = env.unwrapped.task
     done = np.zeros(episodes, bool)
-    cruise, braking, art, rate = [], [], [], []
+    steer, cruising, art, rate = [], [], [], []
+    bend = np.zeros(episodes)  # the curvature seen ahead before braking, summed: its sign is the bend's (left +)
     for _ in range(int(task.max_steps)):
         a = np.clip(np.asarray(policy(obs), dtype=float).reshape(episodes, -1), -1.0, 1.0)
         live = ~done
-        brakes = np.ravel(task.obs_value(obs, "brake_demand")) > 0
-        cruise.append(np.abs(a[live & ~brakes, 0]))
-        braking.append(np.abs(a[live & brakes, 0]))
+        before = live & ~(np.ravel(task.obs_value(obs, "brake_demand")) > 0)
+        bend += np.where(before, task.obs_value(obs, "curvature_ahead").sum(axis=1), 0.0)
+        steer.append(np.where(live, a[:, 0], np.nan))
+        cruising.append(before)
         obs, _, term, trunc, _ = env.step(a)
         art.append(np.abs(np.degrees(task.obs_value(obs, "articulation")[:, 0]))[live])
         rate.append(np.abs(task.obs_value(obs, "articulation_rate")[:, 0])[live])
@@ -36,12 +41,22 @@ def steering_activity(controller, episodes: int = 64, seed: int = 50000, env_kwa
         if done.all():
             break
     env.close()
+    steer, cruising = np.array(steer), np.array(cruising)  # (steps, episodes)
+    braking = ~np.isnan(steer) & ~cruising
+    before = np.where(cruising, steer, np.nan)
+    seen = cruising.any(axis=0)  # episodes with a step before the brakes
+    with np.errstate(invalid="ignore"):
+        steady = np.nanmean(before[:, seen], axis=0)  # each episode's mean correction before braking
+    flips = (np.sign(before[1:]) * np.sign(before[:-1]) < 0) & cruising[1:] & cruising[:-1]
+    into = np.sign(steady) == np.sign(bend[seen])
 
-    def mean(parts):
-        values = np.concatenate(parts)
+    def mean(values):
         return float(values.mean()) if values.size else float("nan")
-    return {"controller": getattr(controller, "__name__", controller), "steer_cruise": mean(cruise), "steer_braking": mean(braking),
-            "articulation_deg": mean(art), "articulation_rate": mean(rate)}
+    return {"controller": getattr(controller, "__name__", controller),
+            "steer_cruise": mean(np.abs(steer[cruising])), "steer_braking": mean(np.abs(steer[braking])),
+            "steer_steady": mean(np.abs(steady)), "into_bend": mean(into[steady != 0]),
+            "sign_changes_per_s": float(flips.sum() / max(cruising.sum() * task.dt, 1e-9)),
+            "articulation_deg": mean(np.concatenate(art)), "articulation_rate": mean(np.concatenate(rate))}
 
 
 def main(argv=None):
@@ -50,11 +65,12 @@ def main(argv=None):
     ap.add_argument("--episodes", type=int, default=64)
     ap.add_argument("--seed", type=int, default=50000)
     args = ap.parse_args(argv)
-    print("controller | mean |steer| before braking | while braking | mean |articulation| [deg] | mean |articulation rate| [rad/s]")
+    print("controller | mean |steer| before braking | while braking | steady part before braking | share into the bend "
+          "| sign changes per s before braking | mean |articulation| [deg] | mean |articulation rate| [rad/s]")
     for c in args.controllers:
         r = steering_activity(c, args.episodes, args.seed)
-        print(f"{c} | {r['steer_cruise']:.2f} | {r['steer_braking']:.2f} | {r['articulation_deg']:.1f} | "
-              f"{r['articulation_rate']:.3f}")
+        print(f"{c} | {r['steer_cruise']:.2f} | {r['steer_braking']:.2f} | {r['steer_steady']:.2f} | {r['into_bend']:.2f} | "
+              f"{r['sign_changes_per_s']:.2f} | {r['articulation_deg']:.1f} | {r['articulation_rate']:.3f}")
 
 
 if __name__ == "__main__":

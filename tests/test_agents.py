@@ -300,17 +300,43 @@ def test_shipped_configs_have_a_section_for_every_env_that_the_algorithm_accepts
 
 def test_steering_activity_measures_the_steer_correction_and_the_fold():
     """agents/steering.py (the weave diagnostic of docs/training.md): EBS never steers; a constant correction of
-    half the maximum measures 0.5 before and during braking, and rocks the combination more than EBS does."""
+    half the maximum measures 0.5 before and during braking, all of it steady, and rocks the combination more than EBS
+    does; a correction flipping sign every step changes sign 20 times a second with no steady part; one that follows
+    the bend's curvature steers into the bend in every episode."""
     import numpy as np
 
     from artic_agents.steering import steering_activity
+
+    import gymnasium as gym
+
+    import artic_env  # noqa: F401
+    slice_curv = gym.make("ArticBrakeBend-v0").unwrapped.task.obs_slices["curvature_ahead"]
 
     def half_left(obs):
         a = np.zeros((obs.shape[0], 4), np.float32)
         a[:, 0] = 0.5
         return a
+    flip = np.array([0.5])
+
+    def weave(obs):  # full left, full right, step by step
+        flip[0] = -flip[0]
+        a = np.zeros((obs.shape[0], 4), np.float32)
+        a[:, 0] = flip[0]
+        return a
+
+    def into_bend(obs):  # a fifth of the maximum towards the curvature the driver sees ahead (left +)
+        a = np.zeros((obs.shape[0], 4), np.float32)
+        a[:, 0] = 0.2 * np.sign(obs[:, slice_curv].sum(axis=1))
+        return a
     ebs = steering_activity("ebs", episodes=6, seed=50000)
-    assert ebs["steer_cruise"] == 0.0 and ebs["steer_braking"] == 0.0
+    assert ebs["steer_cruise"] == 0.0 and ebs["steer_braking"] == 0.0 and ebs["steer_steady"] == 0.0
+    assert ebs["sign_changes_per_s"] == 0.0
     const = steering_activity(half_left, episodes=6, seed=50000)
     assert const["steer_cruise"] == pytest.approx(0.5) and const["steer_braking"] == pytest.approx(0.5)
+    assert const["steer_steady"] == pytest.approx(0.5) and const["sign_changes_per_s"] == 0.0
     assert const["articulation_deg"] > ebs["articulation_deg"] > 0
+    w = steering_activity(weave, episodes=6, seed=50000)  # one change per step of 0.05 s
+    assert w["steer_cruise"] == pytest.approx(0.5) and w["steer_steady"] < 0.05
+    assert w["sign_changes_per_s"] == pytest.approx(20.0, rel=0.05)
+    b = steering_activity(into_bend, episodes=6, seed=50000)
+    assert b["into_bend"] == 1.0 and 0.0 < b["steer_steady"] <= 0.2 + 1e-6
