@@ -1,11 +1,11 @@
 env_id: ArticBrakeBend-v0
 algo: ppo
-seed: 1
-timesteps: 17043008
+seed: 0
+timesteps: 19262464
 max_minutes: 28
 run:
   n_envs: 64
-  timesteps: 17043008
+  timesteps: 19262464
   max_minutes: 28
   eval_freq: 250000
   eval_episodes: 64
@@ -16,6 +16,7 @@ run:
     gamma: 0.99
   env_kwargs:
     reward_steer: 0.05
+    reward_failure: -20
 hyperparameters:
   policy: MlpPolicy
   policy_kwargs:
@@ -30,4 +31,4 @@ hyperparameters:
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
-shipped_from: ArticBrakeBend-v0_ppo_s1/model.zip
+shipped_from: s0/model.zip

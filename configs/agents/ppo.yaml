@@ -27,8 +27,10 @@ ArticBrakeBend-v0:
   max_minutes: 28
   # a charge for steering effort: without it the shipped seed weaved (steer corrections of 0.9 of the
   # maximum on average, from side to side, articulation rate 6 times EBS's) and two of three seeds
-  # jack-knifed more than EBS (docs/training.md)
-  env_kwargs: {reward_steer: 0.05}
+  # jack-knifed more than EBS; with it and the env's failure penalty (-10) the seeds ploughed out on low
+  # friction, stopping shorter than EBS by braking harder; a failure costs twice that here (validation
+  # 95.3 / 95.3 / 97.7 % against 96.3 / 94.0 / 94.0 %; docs/training.md)
+  env_kwargs: {reward_steer: 0.05, reward_failure: -20.0}
 ArticTrailerSteer-v0:
   # periodic evaluation succeeds in 91-100 % from 0.5M steps on (seeds 0-2), but the off-tracking keeps falling:
   # seeds 0-2 at 5M steps 0.024/0.037/0.045 m, at 15M 0.020/0.028/0.035 m (the law 0.030 m; docs/training.md)
