@@ -1,9 +1,17 @@
-"""Steering activity of a controller on ArticBrakeBend-v0 (a maintainer's diagnostic, docs/training.md): the mean
-|steer correction| (action 0, as a fraction of its maximum) before and during braking, how much of it before
-braking is a steady correction (the mean over the episodes of |the episode's mean correction|), the share of
-episodes whose steady correction steers into the bend, the sign changes of the correction per second before
-braking (a side-to-side weave changes sign often, a steady correction seldom), and the mean |articulation| and
-|articulation rate| of the first coupling, over the live steps of ``episodes`` episodes from ``seed``.
+"""Steering activity of a controller on ArticBrakeBend-v0 (a maintainer's diagnostic, docs/training.md), over the
+live steps of ``episodes`` episodes from ``seed``:
+
+- ``steer_cruise``, ``steer_braking``: the mean |steer correction| (action 0, as a fraction of its maximum) over
+  the steps before and during braking;
+- ``steer_steady``: the steady part before braking, the mean over the episodes of |the episode's mean correction|
+  (an episode mean, so not a share of ``steer_cruise``, which is a mean over steps);
+- ``into_bend``: the share of episodes, among those with a nonzero steady part, whose steady part steers into
+  the bend (NaN when none steers);
+- ``sign_changes_per_s``: sign changes of the correction before braking, skipping steps of zero correction, per
+  second of consecutive steps before braking (a side-to-side weave changes sign often, a steady correction
+  seldom; NaN when no episode has two steps before braking);
+- ``articulation_deg``, ``articulation_rate``: the mean |articulation| and |articulation rate| of the first
+  coupling.
 
     python -m artic_agents.steering ebs ArticBrakeBend-v0_ppo runs/RUN/model.zip --episodes 64 --seed 50000
 """
@@ -47,7 +55,14 @@ def steering_activity(controller, episodes: int = 64, seed: int = 50000, env_kwa
     seen = cruising.any(axis=0)  # episodes with a step before the brakes
     with np.errstate(invalid="ignore"):
         steady = np.nanmean(before[:, seen], axis=0)  # each episode's mean correction before braking
-    flips = (np.sign(before[1:]) * np.sign(before[:-1]) < 0) & cruising[1:] & cruising[:-1]
+    # sign changes before braking, across steps of zero correction (a weave with a dead band still weaves), per
+    # second of consecutive steps before braking
+    flips = 0
+    for seq in before.T:
+        signs = np.sign(seq[~np.isnan(seq)])
+        signs = signs[signs != 0]
+        flips += int((signs[1:] != signs[:-1]).sum())
+    pairs = int((cruising[1:] & cruising[:-1]).sum())
     into = np.sign(steady) == np.sign(bend[seen])
 
     def mean(values):
@@ -55,7 +70,7 @@ def steering_activity(controller, episodes: int = 64, seed: int = 50000, env_kwa
     return {"controller": getattr(controller, "__name__", controller),
             "steer_cruise": mean(np.abs(steer[cruising])), "steer_braking": mean(np.abs(steer[braking])),
             "steer_steady": mean(np.abs(steady)), "into_bend": mean(into[steady != 0]),
-            "sign_changes_per_s": float(flips.sum() / max(cruising.sum() * task.dt, 1e-9)),
+            "sign_changes_per_s": flips / (pairs * task.dt) if pairs else float("nan"),
             "articulation_deg": mean(np.concatenate(art)), "articulation_rate": mean(np.concatenate(rate))}
 
 

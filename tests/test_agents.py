@@ -301,8 +301,9 @@ def test_shipped_configs_have_a_section_for_every_env_that_the_algorithm_accepts
 def test_steering_activity_measures_the_steer_correction_and_the_fold():
     """agents/steering.py (the weave diagnostic of docs/training.md): EBS never steers; a constant correction of
     half the maximum measures 0.5 before and during braking, all of it steady, and rocks the combination more than EBS
-    does; a correction flipping sign every step changes sign 20 times a second with no steady part; one that follows
-    the bend's curvature steers into the bend in every episode."""
+    does; a correction flipping sign every step changes sign 20 times a second with no steady part (10 with a step of
+    no correction between); one that follows the bend's curvature steers into the bend in every episode, its
+    opposite in none."""
     import numpy as np
 
     from artic_agents.steering import steering_activity
@@ -337,6 +338,16 @@ def test_steering_activity_measures_the_steer_correction_and_the_fold():
     assert const["articulation_deg"] > ebs["articulation_deg"] > 0
     w = steering_activity(weave, episodes=6, seed=50000)  # one change per step of 0.05 s
     assert w["steer_cruise"] == pytest.approx(0.5) and w["steer_steady"] < 0.05
-    assert w["sign_changes_per_s"] == pytest.approx(20.0, rel=0.05)
+    assert w["sign_changes_per_s"] == pytest.approx(20.0)
     b = steering_activity(into_bend, episodes=6, seed=50000)
     assert b["into_bend"] == 1.0 and 0.0 < b["steer_steady"] <= 0.2 + 1e-6
+    out = steering_activity(lambda obs: -into_bend(obs), episodes=6, seed=50000)
+    assert out["into_bend"] == 0.0
+
+    def weave_dead_band(obs):  # +, 0, -, 0, ...: two sign changes every four steps
+        flip[0] = (flip[0] + 1) % 4
+        a = np.zeros((obs.shape[0], 4), np.float32)
+        a[:, 0] = (0.5, 0.0, -0.5, 0.0)[int(flip[0])]
+        return a
+    flip[0] = 0
+    assert steering_activity(weave_dead_band, episodes=6, seed=50000)["sign_changes_per_s"] == pytest.approx(10.0, rel=0.05)  # less the ends of each run of steps

@@ -31,4 +31,4 @@ hyperparameters:
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
-shipped_from: s0/model.zip
+shipped_from: bb-fail20/s0/model.zip

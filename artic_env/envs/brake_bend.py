@@ -69,7 +69,8 @@ minus ``reward_articulation`` x ((|articulation| - soft) / soft)^2 beyond ``soft
 minus ``reward_time`` per step while braking (the speed shed adds up to the same whatever the stopping
 distance; this term makes shorter stops worth more), minus ``reward_steer`` x (steer correction / its maximum)^2
 (the steering effort; 0 by default, set for training in ``configs/agents/ppo.yaml``: without it PPO learned to
-weave, full corrections from side to side); ``reward_success`` on success, ``reward_failure`` on failure.
+weave, full corrections from side to side); ``reward_success`` on success, ``reward_failure`` on failure (-10;
+PPO trains with -20, ``configs/agents/ppo.yaml``).
 
 ## Starting state
 In line on the straight approach at the entry speed, ``approach_m`` before the bend.

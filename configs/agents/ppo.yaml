@@ -25,10 +25,10 @@ ArticBrakeBend-v0:
   # 10M steps (24.5 min on a loaded machine) reached 91.4 % success; the rest of the 30-minute budget goes to steps
   timesteps: 20000000
   max_minutes: 28
-  # a charge for steering effort: without it the shipped seed weaved (steer corrections of 0.9 of the
+  # a charge for steering effort: without it the seed shipped then weaved (steer corrections of 0.9 of the
   # maximum on average, from side to side, articulation rate 6 times EBS's) and two of three seeds
-  # jack-knifed more than EBS; with it and the env's failure penalty (-10) the seeds ploughed out on low
-  # friction, stopping shorter than EBS by braking harder; a failure costs twice that here (validation
+  # jack-knifed more than EBS; with it and the env's failure penalty (-10) the seed shipped then ploughed
+  # out on low friction, braking harder than EBS; a failure costs twice that here (validation
   # 95.3 / 95.3 / 97.7 % against 96.3 / 94.0 / 94.0 %; docs/training.md)
   env_kwargs: {reward_steer: 0.05, reward_failure: -20.0}
 ArticTrailerSteer-v0:

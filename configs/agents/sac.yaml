@@ -29,9 +29,9 @@ ArticBrakeBend-v0:
   ent_coef: auto_0.1
   # tried (docs/training.md): the replay buffer started with 200k steps of EBS (`demonstrations: {controller:
   # ebs, steps: 200000}`) and 28 minutes: periodic evaluations 50-70 % up to 1.8M steps, no better than
-  # without; not used for the shipped model. Also tried (12 minutes each, 300 validation episodes, the shipped
-  # 60.0 %): target_entropy -12 (half the exploration noise) 60.3 %; env_kwargs {reward_steer: 0.05} (PPO's
-  # steering charge) 50.7 %
+  # without; not used for the shipped model. Also tried (300 validation episodes, the shipped 60.0 %):
+  # target_entropy -12 (half the exploration noise; 1.5M steps in 10.5 minutes) 60.3 %; env_kwargs
+  # {reward_steer: 0.05} (PPO's steering charge; 12 minutes) 50.7 %
 ArticTrailerSteer-v0: {}
   # 12 min: 0.345 m mean maximum off-tracking against the law's 0.030 m. Tried (docs/training.md): 100k steps
   # of the path-following law as demonstrations and 20 minutes (1.3M steps): 0.660 m and 68 % on the 300
