@@ -1,7 +1,8 @@
 # SAC hyperparameters: `default:` holds what every environment shares; a section named by an env id
-# overrides it key by key (env_kwargs, normalize and policy_kwargs merge). SAC is bound by gradient updates:
-# with 8 environments, train_freq 8 and gradient_steps 2 (train_freq counts vector steps: one update per 32
-# transitions) it ran at about 1,200-1,900 env-steps/s on this 2-core machine; its budget is max_minutes of wall time.
+# overrides it key by key (env_kwargs, normalize and policy_kwargs merge). A step's cost is mostly gradient
+# updates: with 8 environments, train_freq 8 and gradient_steps 2 (train_freq counts vector steps: one update per
+# 32 transitions) it ran at about 1,200-1,900 env-steps/s on this 2-core machine; its budget is max_minutes of
+# wall time (more updates per step buy fewer steps and, on ArticBrakeBend-v0, no higher score: docs/training.md).
 default:
   n_envs: 8
   timesteps: 1500000
@@ -31,7 +32,8 @@ ArticBrakeBend-v0:
   # ebs, steps: 200000}`) and 28 minutes: periodic evaluations 50-70 % up to 1.8M steps, no better than
   # without; not used for the shipped model. Also tried (300 validation episodes, the shipped 60.0 %):
   # target_entropy -12 (half the exploration noise; 1.5M steps in 10.5 minutes) 60.3 %; env_kwargs
-  # {reward_steer: 0.05} (PPO's steering charge; 12 minutes) 50.7 %
+  # {reward_steer: 0.05} (PPO's steering charge; 12 minutes) 50.7 %; 28 minutes with gradient_steps 32
+  # (360k steps) 53.3 % and 64 (one update per transition, 183k steps) 52.7 %
 ArticTrailerSteer-v0: {}
   # 12 min: 0.345 m mean maximum off-tracking against the law's 0.030 m. Tried (docs/training.md): 100k steps
   # of the path-following law as demonstrations and 20 minutes (1.3M steps): 0.660 m and 68 % on the 300

@@ -1,5 +1,5 @@
-# Search space of `artic tune ENV --algo sac` (agents/search.py): the shape of ppo.yaml beside it. SAC is
-# bound by gradient updates (configs/agents/sac.yaml: 8 envs, train_freq 8): gradient_steps sets the updates
+# Search space of `artic tune ENV --algo sac` (agents/search.py): the shape of ppo.yaml beside it. A SAC step's
+# cost is mostly gradient updates (configs/agents/sac.yaml: 8 envs, train_freq 8): gradient_steps sets the updates
 # made every 8 vector steps (64 transitions): 1/64 to 1/16 of an update per transition, and so the steps a
 # trial's wall time buys.
 default:
