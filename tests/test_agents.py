@@ -304,13 +304,11 @@ def test_steering_activity_measures_the_steer_correction_and_the_fold():
     does; a correction flipping sign every step changes sign 20 times a second with no steady part (10 with a step of
     no correction between); one that follows the bend's curvature steers into the bend in every episode, its
     opposite in none."""
+    import gymnasium as gym
     import numpy as np
 
-    from artic_agents.steering import steering_activity
-
-    import gymnasium as gym
-
     import artic_env  # noqa: F401
+    from artic_agents.steering import steering_activity
     slice_curv = gym.make("ArticBrakeBend-v0").unwrapped.task.obs_slices["curvature_ahead"]
 
     def half_left(obs):
@@ -319,7 +317,7 @@ def test_steering_activity_measures_the_steer_correction_and_the_fold():
         return a
     flip = np.array([0.5])
 
-    def weave(obs):  # full left, full right, step by step
+    def weave(obs):  # half left, half right, step by step
         flip[0] = -flip[0]
         a = np.zeros((obs.shape[0], 4), np.float32)
         a[:, 0] = flip[0]
@@ -344,10 +342,11 @@ def test_steering_activity_measures_the_steer_correction_and_the_fold():
     out = steering_activity(lambda obs: -into_bend(obs), episodes=6, seed=50000)
     assert out["into_bend"] == 0.0
 
+    phase = [0]
+
     def weave_dead_band(obs):  # +, 0, -, 0, ...: two sign changes every four steps
-        flip[0] = (flip[0] + 1) % 4
+        phase[0] = (phase[0] + 1) % 4
         a = np.zeros((obs.shape[0], 4), np.float32)
-        a[:, 0] = (0.5, 0.0, -0.5, 0.0)[int(flip[0])]
+        a[:, 0] = (0.5, 0.0, -0.5, 0.0)[phase[0]]
         return a
-    flip[0] = 0
     assert steering_activity(weave_dead_band, episodes=6, seed=50000)["sign_changes_per_s"] == pytest.approx(10.0, rel=0.05)  # less the ends of each run of steps
