@@ -277,6 +277,11 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
                         f"{n_envs} envs): no periodic evaluation will run and best/best_model.zip will not be "
                         "written; lower eval_freq in the config or train longer")
         print(f"artic train: warning: {warnings[-1]}", file=sys.stderr)
+    rollout = int(hp.get("n_steps", 2048)) * n_envs if algo == "ppo" else 1
+    if total % rollout:  # SB3's PPO stops only at the end of a rollout
+        warnings.append(f"--timesteps {total} is not a whole number of PPO rollouts (n_steps {rollout // n_envs} x "
+                        f"{n_envs} envs = {rollout} steps): it trains {-(-total // rollout) * rollout} steps")
+        print(f"artic train: note: {warnings[-1]}", file=sys.stderr)
     eval_cb = EvalCallback(eval_env, n_eval_episodes=int(run.get("eval_episodes", 32)), eval_freq=eval_freq,
                            best_model_save_path=str(out / "best"), log_path=str(out / "eval"), deterministic=True,
                            verbose=0, callback_after_eval=after_eval)

@@ -154,6 +154,20 @@ def test_task_episode_values_are_the_final_infos_results():
     assert task_episode_values([], ["jackknife"], []) == {}
 
 
+def test_ppo_training_says_when_the_steps_asked_for_are_not_whole_rollouts(tmp_path, capsys):
+    """SB3's PPO trains whole rollouts (n_steps x n_envs): 200 steps with rollouts of 32 x 4 = 128 train 256, and
+    artic train says so up front and in the summary, which records the 256 trained."""
+    cfg = tmp_path / "ppo.yaml"
+    cfg.write_text(yaml.safe_dump({"ArticBrakeBend-v0": {**TINY["ppo"], "env_kwargs": {"max_episode_steps": 20}}}))
+    out = train("ArticBrakeBend-v0", "ppo", config=cfg, timesteps=200, out=tmp_path / "run", progress=False)
+    note = "--timesteps 200 is not a whole number of PPO rollouts (n_steps 32 x 4 envs = 128 steps): it trains 256 steps"
+    assert f"artic train: note: {note}" in capsys.readouterr().err
+    summary = json.loads((out / "train_summary.json").read_text())
+    assert summary["timesteps"] == 256 and note in summary["warnings"]
+    train("ArticBrakeBend-v0", "ppo", config=cfg, timesteps=256, out=tmp_path / "whole", progress=False)
+    assert "whole number of PPO rollouts" not in capsys.readouterr().err
+
+
 def test_training_logs_task_metrics_warns_when_no_evaluation_runs_and_evaluates_at_the_end(tmp_path, capsys):
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
     cfg = tmp_path / "ppo.yaml"
