@@ -38,10 +38,10 @@ def steering_activity(controller, episodes: int = 64, seed: int = 50000, env_kwa
     for _ in range(int(task.max_steps)):
         a = np.clip(np.asarray(policy(obs), dtype=float).reshape(episodes, -1), -1.0, 1.0)
         live = ~done
-        before = live & ~(np.ravel(task.obs_value(obs, "brake_demand")) > 0)
-        bend += np.where(before, task.obs_value(obs, "curvature_ahead").sum(axis=1), 0.0)
+        cruise = live & ~(np.ravel(task.obs_value(obs, "brake_demand")) > 0)
+        bend += np.where(cruise, task.obs_value(obs, "curvature_ahead").sum(axis=1), 0.0)
         steer.append(np.where(live, a[:, 0], np.nan))
-        cruising.append(before)
+        cruising.append(cruise)
         obs, _, term, trunc, _ = env.step(a)
         art.append(np.abs(np.degrees(task.obs_value(obs, "articulation")[:, 0]))[live])
         rate.append(np.abs(task.obs_value(obs, "articulation_rate")[:, 0])[live])
@@ -51,14 +51,14 @@ def steering_activity(controller, episodes: int = 64, seed: int = 50000, env_kwa
     env.close()
     steer, cruising = np.array(steer), np.array(cruising)  # (steps, episodes)
     braking = ~np.isnan(steer) & ~cruising
-    before = np.where(cruising, steer, np.nan)
+    steer_before = np.where(cruising, steer, np.nan)
     seen = cruising.any(axis=0)  # episodes with a step before the brakes
     with np.errstate(invalid="ignore"):
-        steady = np.nanmean(before[:, seen], axis=0)  # each episode's mean correction before braking
+        steady = np.nanmean(steer_before[:, seen], axis=0)  # each episode's mean correction before braking
     # sign changes before braking, across steps of zero correction (a weave with a dead band still weaves), per
     # second of consecutive steps before braking
     flips = 0
-    for seq in before.T:
+    for seq in steer_before.T:
         signs = np.sign(seq[~np.isnan(seq)])
         signs = signs[signs != 0]
         flips += int((signs[1:] != signs[:-1]).sum())

@@ -169,16 +169,20 @@ class TaskMetrics:
         return _TaskMetrics()
 
 
-def evaluation_count(algo: str, total: int, n_envs: int, eval_freq: int, hp: dict) -> int:
-    """How many periodic evaluations a run of ``total`` steps makes (EvalCallback evaluates every
-    ``max(eval_freq // n_envs, 1)`` vector steps; PPO collects whole rollouts of ``n_steps``, SAC whole
-    ``train_freq`` chunks), not counting a stop by the wall-clock limit."""
-    every = max(eval_freq // n_envs, 1)
+def vector_steps(algo: str, total: int, n_envs: int, hp: dict) -> int:
+    """The vector steps a run of ``total`` steps takes: PPO collects whole rollouts of ``n_steps``, SAC whole
+    ``train_freq`` chunks (not counting a stop by the wall-clock limit)."""
     calls = -(-total // n_envs)
     chunk = int(hp.get("n_steps", 2048)) if algo == "ppo" else hp.get("train_freq", 1)
     if isinstance(chunk, (int, np.integer)) and chunk > 0:
         calls = -(-calls // int(chunk)) * int(chunk)
-    return calls // every
+    return calls
+
+
+def evaluation_count(algo: str, total: int, n_envs: int, eval_freq: int, hp: dict) -> int:
+    """How many periodic evaluations a run of ``total`` steps makes (EvalCallback evaluates every
+    ``max(eval_freq // n_envs, 1)`` vector steps of ``vector_steps``)."""
+    return vector_steps(algo, total, n_envs, hp) // max(eval_freq // n_envs, 1)
 
 
 def plot_learning_curve(monitor_csv: str | os.PathLike, path: str | os.PathLike, title: str) -> None:
@@ -277,10 +281,11 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
                         f"{n_envs} envs): no periodic evaluation will run and best/best_model.zip will not be "
                         "written; lower eval_freq in the config or train longer")
         print(f"artic train: warning: {warnings[-1]}", file=sys.stderr)
-    rollout = int(hp.get("n_steps", 2048)) * n_envs if algo == "ppo" else 1
-    if total % rollout:  # SB3's PPO stops only at the end of a rollout
-        warnings.append(f"--timesteps {total} is not a whole number of PPO rollouts (n_steps {rollout // n_envs} x "
-                        f"{n_envs} envs = {rollout} steps): it trains {-(-total // rollout) * rollout} steps")
+    trained = vector_steps(algo, total, n_envs, hp) * n_envs
+    if algo == "ppo" and trained != total:  # SB3's PPO stops only at the end of a rollout
+        n_steps = int(hp.get("n_steps", 2048))
+        warnings.append(f"--timesteps {total} is not a whole number of PPO rollouts (n_steps {n_steps} x "
+                        f"{n_envs} envs = {n_steps * n_envs} steps): it trains {trained} steps")
         print(f"artic train: note: {warnings[-1]}", file=sys.stderr)
     eval_cb = EvalCallback(eval_env, n_eval_episodes=int(run.get("eval_episodes", 32)), eval_freq=eval_freq,
                            best_model_save_path=str(out / "best"), log_path=str(out / "eval"), deterministic=True,
