@@ -313,7 +313,7 @@ def train(env_id: str, algo: str = "ppo", config=None, timesteps: int | None = N
         w.writerows(rows)
     summary = {"env_id": env_id, "algo": algo, "backend": "rllib", "seed": seed, "timesteps": int(steps),
                "iterations": len(rows), "num_env_runners": num_env_runners, "envs_per_runner": envs_per_runner,
-               "wall_time_s": round(wall, 1), "steps_per_s": round(steps / max(wall, 1e-9), 1),
+               "wall_time_s": round(wall, 2), "steps_per_s": round(steps / max(wall, 1e-9), 1),
                "final_success_rate": _finite(rows[-1]["success_rate"]),
                "final_episode_return_mean": _finite(rows[-1]["episode_return_mean"]), "env_runner_envs": envs}
     (out / "train_summary.json").write_text(json.dumps(summary, indent=2))
